@@ -50,7 +50,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from dustmap.maps import PANEL_ORDER, MapSettings, compute_panel, panel_filling_factors, refine_panel, validate_settings
-from dustmap.panels import TYPES, PanelInputs, evaluate_panel, label_growth
+from dustmap import TYPES
+from dustmap.model.outcomes import region_key
+from dustmap.model.panels import PanelInputs, evaluate_panel, label_growth
 
 __all__ = [
     "BISECT_STEPS",
@@ -101,7 +103,7 @@ class _Panel:
         lab, alt, _ = evaluate_panel(self.panel, c)
         vb = np.broadcast_to(v, lab.shape)
         g = label_growth(lab, self.ctype, vb, self.params)
-        return (lab.astype(np.int16) + 1) + 10 * (alt.astype(np.int16) + 1) + 100 * g.astype(np.int16)
+        return region_key(lab, alt, g)
 
     def grid_keys(self, mp: np.ndarray, v: np.ndarray) -> np.ndarray:
         """(len(mp), len(v)) region keys, in blocks of rows."""

@@ -257,22 +257,22 @@ def profile(fn, top: int = 10, stages: dict | None = None) -> dict:
 
 CLASSIFY_STAGES = {
     "input validation (validate_inputs)": ("classify.py", "validate_inputs"),
-    "projectile/target order (order_bodies)": ("panels.py", "order_bodies"),
-    "collision type (collision_type)": ("panels.py", "collision_type"),
+    "projectile/target order (order_bodies)": ("collision_types.py", "order_bodies"),
+    "collision type (collision_type)": ("collision_types.py", "collision_type"),
     "sort by type (argsort)": ("~", "<method 'argsort' of 'numpy.ndarray' objects>"),
     "thresholds and rule cascades (evaluate_panel)": ("panels.py", "evaluate_panel"),
     "growth colours (label_growth)": ("panels.py", "label_growth"),
-    "breakup body (breakup_is_target)": ("panels.py", "breakup_is_target"),
+    "breakup body (breakup_is_target)": ("products.py", "breakup_is_target"),
 }
 MAP_STAGES = {
-    "eight 1000 x 1000 panels (compute_all)": ("maps.py", "compute_all"),
-    "region labels (region_labels)": ("maps.py", "region_labels"),
-    "threshold lines (panel_boundaries)": ("maps.py", "panel_boundaries"),
+    "eight 1000 x 1000 panels (compute_all)": ("grid.py", "compute_all"),
+    "region labels (region_labels)": ("geometry.py", "region_labels"),
+    "threshold lines (panel_boundaries)": ("geometry.py", "panel_boundaries"),
     "rendering and PNG encoding (savefig)": ("figure.py", "savefig"),
 }
 OUTCOME_STAGES = {
     "classification (classify)": ("classify.py", "classify"),
-    "products (compute_products)": ("products.py", "compute_products"),
+    "products (compute_products)": ("outcome.py", "_fill"),
 }
 
 

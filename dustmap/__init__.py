@@ -7,14 +7,17 @@ Library entry points::
     o = outcome(m1, m2, v, phi1, phi2)       # plus products of every outcome
 
 Units are CGS (g, cm s^-1).  The model and every interpretation of the paper
-are documented in ``docs/model.md``.  Plotting lives in
-:mod:`dustmap.plotting` and is never imported here (no matplotlib on import).
+are documented in ``docs/model.md``; the package layout in
+``docs/architecture.md``.  Maps are in :mod:`dustmap.maps`, drawing in
+:mod:`dustmap.plot`; neither is imported here (no matplotlib on import).
 """
 
-from .classify import Classification, InputError, classify
-from .panels import GROWTH, LABELS, TYPES
-from .params import ParameterError, Params, load_params
-from .products import Outcome, Products, outcome
+from .model.classify import Classification, InputError, classify
+from .model.collision_types import TYPES
+from .model.outcome import Outcome, outcome
+from .model.outcomes import GROWTH, LABELS, OUTCOMES
+from .model.params import ParameterError, Params, available_params, load_params
+from .model.products import Products
 
 __version__ = "0.1.0"
 
@@ -22,6 +25,7 @@ __all__ = [
     "classify",
     "outcome",
     "load_params",
+    "available_params",
     "Params",
     "Classification",
     "Outcome",
@@ -31,5 +35,6 @@ __all__ = [
     "TYPES",
     "LABELS",
     "GROWTH",
+    "OUTCOMES",
     "__version__",
 ]

@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, panel_is_different  # noqa: E402
-from dustmap.params import load_params  # noqa: E402
+from dustmap import load_params  # noqa: E402
 
 RESOLUTION = 1000
 DPI = 150
@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dpi", type=float, default=DPI)
     args = ap.parse_args(argv)
 
-    from dustmap import plotting
+    from dustmap import plot as plotting
 
     maps = compute_all(load_params(), MapSettings(resolution=args.resolution))
     args.outdir.mkdir(parents=True, exist_ok=True)

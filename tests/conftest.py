@@ -2,7 +2,7 @@
 
 import pytest
 
-from dustmap.params import load_params
+from dustmap.model.params import load_params
 
 
 @pytest.fixture(scope="session")

@@ -6,7 +6,7 @@ import pytest
 
 import dustmap
 from dustmap import InputError, classify
-from dustmap.classify import CHUNK
+from dustmap.model.classify import CHUNK
 
 from oracle import oracle_classify
 

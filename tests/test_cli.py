@@ -19,9 +19,9 @@ from numpy.testing import assert_allclose
 
 import dustmap
 from dustmap import GROWTH, LABELS, TYPES, classify, load_params
-from dustmap import batchio
+from dustmap.io import batch as batchio, writers
 from dustmap.cli import main
-from dustmap.params import default_params_path
+from dustmap.model.params import default_params_path
 
 # One collision per (type, outcome) cell of the model, (m1, m2, v, phi1, phi2);
 # together they produce every label S1-F3 and every collision type.
@@ -282,8 +282,8 @@ def test_outcome_table(runner):
 def test_classify_csv_single(runner):
     r = ok(run(runner, "classify", 1e-3, 1, 200, 0.15, 0.64, "--format", "csv"))
     lines = r.stdout.splitlines()
-    assert lines[0].split(",") == list(batchio.COLUMNS)
-    row = dict(zip(batchio.COLUMNS, lines[1].split(",")))
+    assert lines[0].split(",") == list(writers.COLUMNS)
+    row = dict(zip(writers.COLUMNS, lines[1].split(",")))
     assert row["type"] == "pC" and row["label"] == "S4" and float(row["probability"]) == 1.0
     assert len(lines) == 2
 
@@ -450,7 +450,7 @@ def test_bad_params_file(runner, bad_param_files, cmd, name):
 
 
 def test_params_is_directory(runner, tmp_path):
-    assert_one_line_error(run(runner, "classify", *GOOD, "--params", tmp_path), "--params")
+    assert_one_line_error(run(runner, "classify", *GOOD, "--params", tmp_path), "is a directory, not a parameter file")
 
 
 @pytest.mark.parametrize(
@@ -507,9 +507,9 @@ def expected_columns(arrays):
 
 def read_csv_output(text):
     lines = text.splitlines()
-    assert lines[0].split(",") == list(batchio.COLUMNS)
+    assert lines[0].split(",") == list(writers.COLUMNS)
     rows = [l.split(",") for l in lines[1:]]
-    cols = {k: [r[i] for r in rows] for i, k in enumerate(batchio.COLUMNS)}
+    cols = {k: [r[i] for r in rows] for i, k in enumerate(writers.COLUMNS)}
     out = {}
     for k, v in cols.items():
         if k in ("type", "label", "alt_label", "growth", "alt_growth"):
@@ -590,7 +590,7 @@ def test_batch_output_files(runner, tmp_path):
     jl = [json.loads(l) for l in (tmp_path / "out.jsonl").read_text().splitlines()]
     assert jl == recs
     with np.load(tmp_path / "out.npz", allow_pickle=False) as d:
-        assert list(d.files) == list(batchio.COLUMNS)
+        assert list(d.files) == list(writers.COLUMNS)
         got = {k: d[k] for k in d.files}
     assert_columns_match(got, arrays)
     assert got["m1"].dtype == np.float64 and got["type"].dtype.kind == "U"
@@ -641,7 +641,7 @@ def test_batch_empty_lines_skipped_not_counted(runner, tmp_path):
 def test_batch_header_only(runner, tmp_path):
     src = tmp_path / "in.csv"
     src.write_text("m1,m2,v,phi1,phi2\n", encoding="utf-8")
-    assert ok(run(runner, "classify", "--input", src)).stdout == ",".join(batchio.COLUMNS) + "\n"
+    assert ok(run(runner, "classify", "--input", src)).stdout == ",".join(writers.COLUMNS) + "\n"
     assert json_out(run(runner, "classify", "--input", src, "--format", "json")) == []
 
 
@@ -690,23 +690,23 @@ def test_batch_250k_rows_in_chunks(runner, tmp_path, monkeypatch):
     ok(run(runner, "classify", "--input", src2, "--output", out2, "--quiet"))
     assert len(calls) == math.ceil(n / batchio.DEFAULT_CHUNK)
     with np.load(out2, allow_pickle=False) as d:
-        for k in batchio.COLUMNS:
+        for k in writers.COLUMNS:
             np.testing.assert_array_equal(d[k], got[k], err_msg=k)
 
 
 def test_progress_bar_on_terminal(runner, tmp_path, monkeypatch):
-    import dustmap.cli as cli
+    import dustmap.cli.classify as cli
 
     arrays = random_batch(3000, seed=7)
     src = tmp_path / "in.npz"
     np.savez(src, **dict(zip(batchio.REQUIRED, arrays)))
-    monkeypatch.setattr(cli, "_stderr_isatty", lambda: True)
+    monkeypatch.setattr(cli, "stderr_isatty", lambda: True)
     r = ok(run(runner, "classify", "--input", src, "--chunk-size", 1000))
     assert_columns_match(read_csv_output(r.stdout), arrays)
     assert r.stderr != ""  # the bar was drawn on stderr
     r = ok(run(runner, "classify", "--input", src, "--chunk-size", 1000, "--quiet"))
     assert r.stderr == ""
-    monkeypatch.setattr(cli, "_stderr_isatty", lambda: False)
+    monkeypatch.setattr(cli, "stderr_isatty", lambda: False)
     r = ok(run(runner, "classify", "--input", src, "--chunk-size", 1000))
     assert r.stderr == ""
 
@@ -857,7 +857,7 @@ def test_shell_completion_of_commands(runner):
 # report module (pure functions)
 # ---------------------------------------------------------------------------
 def test_report_equations_cover_every_label():
-    from dustmap.report import DESCRIPTIONS, equations
+    from dustmap.model.outcomes import DESCRIPTIONS, equations
 
     p = load_params()
     assert set(DESCRIPTIONS) == set(LABELS)
@@ -877,7 +877,7 @@ def test_report_equations_cover_every_label():
 
 
 def test_report_records_are_json_serializable():
-    from dustmap.report import classification_records, outcome_record
+    from dustmap.io.records import classification_records, outcome_record
 
     arrays = random_batch(100, seed=9)
     c = classify(*arrays)
@@ -894,10 +894,13 @@ def test_report_records_are_json_serializable():
 
 def test_cli_modules_do_not_import_the_equations():
     """The CLI is a thin shell: it calls classify/outcome, never dustmap.physics."""
-    for name in ("cli.py", "report.py", "batchio.py"):
-        src = (Path(dustmap.__file__).parent / name).read_text(encoding="utf-8")
-        for pattern in ("from . import physics", "from .physics", "dustmap.physics", "import physics"):
-            assert pattern not in src, (name, pattern)
+    pkg = Path(dustmap.__file__).parent
+    files = sorted((pkg / "cli").glob("*.py")) + sorted((pkg / "io").glob("*.py"))
+    assert len(files) >= 8
+    for path in files:
+        src = path.read_text(encoding="utf-8")
+        for pattern in ("import physics", "model.physics", "from .physics", "dustmap.physics"):
+            assert pattern not in src, (path.name, pattern)
 
 
 def test_pc_above_cutoff_description(runner):

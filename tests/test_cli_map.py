@@ -80,7 +80,7 @@ BAD = [
     (["--panel", "pp", "--ratio-similar", "20"], "--ratio-similar must lie in [1, r_m = 10]", 1),
     (["--panel", "pP", "--ratio-different", "10"], "--ratio-different must exceed r_m = 10", 1),
     (["--panel", "pP", "--rm", "1e7"], "--ratio-different must exceed r_m = 1e+07", 1),
-    (["--panel", "pp", "--rm", "0"], "--rm must be a finite number >= 1, got 0", 1),
+    (["--panel", "pp", "--rm", "0"], "Invalid value for '--rm': the critical mass ratio must be a finite number >= 1, got 0", 2),
     (["--panel", "pp", "--phi-porous", "0.45"], "--phi-porous must be below phi_c", 1),
     (["--panel", "pp", "--phi-compact", "0.3"], "--phi-compact must lie in [phi_c", 1),
     (["--panel", "pp", "--set", "nope=1"], "unknown parameter key 'nope'", 1),
@@ -108,7 +108,7 @@ def test_bad_options_one_line_error_no_file(tmp_path, args, words, code):
 
 
 def test_failure_while_drawing_leaves_no_partial_file(tmp_path, monkeypatch):
-    import dustmap.cli_map as cm
+    import dustmap.cli.map as cm
 
     out = tmp_path / "keep.png"
     out.write_bytes(b"old picture")
@@ -127,7 +127,7 @@ def test_failure_while_drawing_leaves_no_partial_file(tmp_path, monkeypatch):
 
 
 def test_interrupt_while_drawing_removes_the_temporary(tmp_path, monkeypatch):
-    import dustmap.cli_map as cm
+    import dustmap.cli.map as cm
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt

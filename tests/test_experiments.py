@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dustmap.experiments import (
+from dustmap.maps.experiments import (
     LINE_STYLES,
     OUTCOMES,
     PANELS,
@@ -20,7 +20,7 @@ from dustmap.experiments import (
     experiments_for_panel,
     load_experiments,
 )
-from dustmap.params import load_params
+from dustmap.model.params import load_params
 
 
 @pytest.fixture(scope="module")
@@ -330,7 +330,7 @@ def test_unsafe_yaml_tags_rejected(tmp_path):
 def test_module_imports_no_matplotlib():
     import ast
 
-    import dustmap.experiments as mod
+    import dustmap.maps.experiments as mod
 
     tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
     names = set()

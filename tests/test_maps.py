@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from dustmap import classify
-from dustmap import physics as ph
-from dustmap.experiments import load_experiments
+from dustmap.model import physics as ph
+from dustmap.maps.experiments import load_experiments
 from dustmap.maps import (
     PANEL_GRID,
     PANEL_ORDER,
@@ -29,8 +29,8 @@ from dustmap.maps import (
     region_labels,
     validate_settings,
 )
-from dustmap.panels import GROWTH, LABELS, TYPES
-from dustmap.params import load_params
+from dustmap import GROWTH, LABELS, TYPES
+from dustmap.model.params import load_params
 
 REPO = Path(__file__).resolve().parent.parent
 P = load_params()

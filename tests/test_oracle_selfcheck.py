@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import oracle  # noqa: E402
 from oracle import oracle_classify  # noqa: E402
 
-from dustmap.params import load_params  # noqa: E402
+from dustmap.model.params import load_params  # noqa: E402
 
 P = load_params().as_dict()
 

@@ -34,7 +34,7 @@ def test_wheel_loads_its_own_parameters(wheel, tmp_path):
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
     code = (
-        "import dustmap, dustmap.params as p, sys;"
+        "import dustmap, dustmap.model.params as p, sys;"
         "path = p.default_params_path();"
         f"assert str(path).startswith({str(site)!r}), path;"
         "print(dustmap.load_params().epsilon, dustmap.classify(1e-6, 1e-6, 0.1, 0.15, 0.15).label_names)"
@@ -45,6 +45,6 @@ def test_wheel_loads_its_own_parameters(wheel, tmp_path):
 
 
 def test_source_tree_default_path():
-    from dustmap.params import default_params_path
+    from dustmap.model.params import default_params_path
 
     assert default_params_path().is_file()

@@ -6,7 +6,7 @@ import textwrap
 import pytest
 import yaml
 
-from dustmap.params import PARAM_SPECS, ParameterError, default_params_path, load_params, parse_set_options
+from dustmap.model.params import PARAM_SPECS, ParameterError, default_params_path, load_params, parse_set_options
 
 
 def test_default_set_holds_table2(params):

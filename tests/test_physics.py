@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from dustmap import physics as ph
+from dustmap.model import physics as ph
 
 
 def test_radius_and_reduced_quantities(params):

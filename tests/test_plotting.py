@@ -34,8 +34,8 @@ from matplotlib.patches import Patch
 from matplotlib.text import Text
 
 from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, compute_panel, experiment_shapes
-from dustmap.params import load_params
-from dustmap.plotting import (
+from dustmap.model.params import load_params
+from dustmap.plot import (
     BOX_DASHES,
     COMPOSITE_SIZE,
     GROWTH_COLOURS,
@@ -226,7 +226,7 @@ def test_saving_formats(maps, tmp_path):
 
 def test_plotting_does_not_import_pyplot():
     code = (
-        "import sys, dustmap.plotting as p, dustmap.maps as m; "
+        "import sys, dustmap.plot as p, dustmap.maps as m; "
         "f = p.panel_figure(dpi=30); p.draw_single(f, m.compute_panel('pp', settings=m.MapSettings(resolution=40))); "
         "import io; f.savefig(io.BytesIO(), format='png'); "
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"

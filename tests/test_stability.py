@@ -18,7 +18,7 @@ from oracle import oracle_classify
 from test_invariants import check_invariants
 
 from dustmap import classify, outcome
-from dustmap import physics as ph
+from dustmap.model import physics as ph
 
 P, C = 0.15, 0.64
 EPS = 1e-9
@@ -216,7 +216,7 @@ def test_math_matches_numpy_on_thresholds(params):
 def test_extreme_but_supported_inputs():
     # the supported box (MASS_LIMITS, VELOCITY_LIMITS, PHI_MIN) reaches far beyond the
     # model's domain; everything stays finite and warning-free there (filterwarnings = error)
-    from dustmap.classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
+    from dustmap.model.classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
 
     ms = [MASS_LIMITS[0], 1e-15, 1.0, 1e15, MASS_LIMITS[1]]
     vs = [VELOCITY_LIMITS[0], 1e-4, 1.0, 1e4, VELOCITY_LIMITS[1]]
@@ -295,7 +295,7 @@ def test_exactly_on_mass_limits(params):
     o2 = outcome(m4 * (1 + EPS), m4 * (1 + EPS) * 1e6, 100.0, P, C, params)
     assert _label_of(o2) == "B1"
     vt, vp = m4 * 1e6 / (params.rho0 * C), m4 / (params.rho0 * P)
-    np.testing.assert_allclose(o.primary.phi[0, 0], (vt * C + vp * P) / (vt + vp * P / (1.5 * P)), rtol=1e-13)
+    np.testing.assert_allclose(o.primary.phi[0], (vt * C + vp * P) / (vt + vp * P / (1.5 * P)), rtol=1e-13)
 
 
 def test_exactly_phi_c_in_products(params):
@@ -304,16 +304,16 @@ def test_exactly_phi_c_in_products(params):
     pc_ = params.phi_c
     # a projectile at exactly phi_c is compact: it survives F2 (D20) and penetrates by Eq. S3_threshold_compact
     o = outcome(1e-3, 1.0, 400.0, pc_, P, params)
-    assert LABELS[int(np.ravel(o.classification.label)[0])] == "F2" and o.primary.mass[0, 1] == 1e-3
+    assert LABELS[int(np.ravel(o.classification.label)[0])] == "F2" and o.primary.mass[1] == 1e-3
     v3c = float(ph.v_s3_compact(pc_, params))
     o = outcome(1e-2, 1e4, 1.01 * v3c, pc_, P, params)
     assert LABELS[int(np.ravel(o.classification.label)[0])] == "S3"
     vt, vp = 1e4 / (params.rho0 * P), 1e-2 / (params.rho0 * pc_)
     v_new = vt + 1.25 * vp - params.gamma * 1e-2 * 1.01 * v3c
-    np.testing.assert_allclose(o.primary.phi[0, 0], (vt * P + vp * pc_) / v_new, rtol=1e-13)
+    np.testing.assert_allclose(o.primary.phi[0], (vt * P + vp * pc_) / v_new, rtol=1e-13)
     # a target at exactly phi_c is compact: cC erosion uses Eq. mass_loss_erosion_compact
     o = outcome(1e-3, 1e3, 5000.0, pc_, pc_, params)
-    np.testing.assert_allclose(o.primary.mass_eroded[0], ph.erosion_mass_compact(1e-3, 5000.0, params), rtol=1e-14)
+    np.testing.assert_allclose(o.primary.mass_eroded, ph.erosion_mass_compact(1e-3, 5000.0, params), rtol=1e-14)
 
 
 def test_centrifugal_check_matters_when_it_binds(params):

@@ -1,4 +1,4 @@
-"""Vectorized classification: collision type and outcome label(s) with probabilities.
+"""Classification: input validation, collision type and outcome label(s) with probabilities.
 
 ``classify`` computes only what the classification needs (types and the
 thresholds of each collision's own panel), never the products.
@@ -10,18 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .panels import (
-    GROWTH,
-    LABELS,
-    TYPES,
-    PanelInputs,
-    breakup_is_target,
-    collision_type,
-    evaluate_panel,
-    label_growth,
-    order_bodies,
-)
+from .collision_types import TYPES, collision_type, order_bodies
+from .outcomes import GROWTH, LABELS
+from .panels import PanelInputs, evaluate_panel, label_growth
 from .params import Params, load_params
+from .products import breakup_is_target
 
 __all__ = [
     "InputError",

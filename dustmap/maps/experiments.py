@@ -8,7 +8,7 @@ Fig. 11 each experiment is drawn on (Sect. 4) and the line style of its box.
 Exp 18 also carries the Sect. 2.2.2 polygon.
 
 This module only reads and validates the table; it does not draw anything.
-Only YAML's safe loader is used (:func:`dustmap.params.safe_yaml_load`, which also rejects duplicate keys).  Every problem raises
+Only YAML's safe loader is used (:mod:`dustmap.io.yamlfile`, which also rejects duplicate keys).  Every problem raises
 :class:`ExperimentsError` with a one-line message naming the file, the
 experiment (and row) and the field.
 
@@ -41,11 +41,14 @@ finite and positive.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Mapping
+
+from ..io.yamlfile import parse_number, read_yaml_file
+from ..model.outcomes import LABELS as OUTCOMES
+from .grid import PANEL_ORDER as PANELS
 
 __all__ = [
     "Experiment",
@@ -59,10 +62,6 @@ __all__ = [
     "load_experiments",
 ]
 
-#: Outcome labels of Fig. 2 / Sect. 3.
-OUTCOMES: tuple[str, ...] = ("S1", "S2", "S3", "S4", "B1", "B2", "F1", "F2", "F3")
-#: Panel (collision-type) names of Fig. 11 / Sect. 4.
-PANELS: tuple[str, ...] = ("pp", "pP", "cc", "cC", "cp", "cP", "pc", "pC")
 #: Box line styles: dashed = microgravity, dotted = ground-based (see the YAML header).
 LINE_STYLES: tuple[str, ...] = ("dashed", "dotted")
 
@@ -72,8 +71,6 @@ _EXP_OPTIONAL = ("note", "polygon")
 _ROW_KEYS = ("m_min", "m_max", "v_min", "v_max", "outcomes")
 _PANEL_KEYS = ("experiments", "source")
 _POLYGON_KEYS = ("v", "m")
-
-_FLOAT_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 class ExperimentsError(ValueError):
@@ -160,8 +157,8 @@ def _check_keys(raw: Mapping[str, Any], required: Iterable[str], optional: Itera
 
 
 def _positive_float(value: Any, key: str, where: str) -> float:
-    if isinstance(value, str) and _FLOAT_RE.match(value.strip()):
-        value = float(value)
+    if isinstance(value, str) and parse_number(value) is not None:
+        value = parse_number(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ExperimentsError(f"{where}: '{key}' must be a number, got {value!r}")
     value = float(value)
@@ -290,24 +287,6 @@ def _check_panels_section(raw: Any, experiments: list[Experiment], where: str) -
             )
 
 
-def _read_yaml(path: Path) -> Any:
-    import yaml
-
-    where = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ExperimentsError(f"{where}: experiment file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ExperimentsError(f"{where}: cannot read experiment file ({exc.__class__.__name__})") from None
-    from .params import safe_yaml_load, yaml_error_text
-
-    try:
-        return safe_yaml_load(text)
-    except yaml.YAMLError as exc:
-        raise ExperimentsError(f"{where}: malformed YAML{yaml_error_text(exc)}") from None
-
-
 # --------------------------------------------------------------------------
 # public API
 # --------------------------------------------------------------------------
@@ -320,12 +299,12 @@ def default_experiments_path() -> Path:
         ``dustmap/configs/experiments.yaml`` inside an installed wheel, else
         the top-level ``configs/experiments.yaml`` of a source checkout or
         editable install (same scheme as
-        :func:`dustmap.params.default_params_path`).
+        :func:`dustmap.model.params.default_params_path`).
     """
     packaged = resources.files("dustmap") / "configs" / "experiments.yaml"
     if packaged.is_file():
         return Path(str(packaged))
-    return Path(__file__).resolve().parent.parent / "configs" / "experiments.yaml"
+    return Path(__file__).resolve().parents[2] / "configs" / "experiments.yaml"
 
 
 def load_experiments(path: str | Path | None = None) -> list[Experiment]:
@@ -353,7 +332,7 @@ def load_experiments(path: str | Path | None = None) -> list[Experiment]:
     """
     p = default_experiments_path() if path is None else Path(path)
     where = str(p)
-    doc = _read_yaml(p)
+    doc = read_yaml_file(p, "experiment file", ExperimentsError)
     if not isinstance(doc, Mapping):
         raise ExperimentsError(f"{where}: top level must be a mapping with an 'experiments' key")
     _check_keys(doc, ("experiments",), tuple(k for k in _TOP_KEYS if k != "experiments"), where)

@@ -1,7 +1,8 @@
 """`dustmap map`: draw the regime maps of Fig. 11 (one panel or all eight).
 
 A thin shell: parse and check the options, compute the maps with
-:mod:`dustmap.maps`, draw them with :mod:`dustmap.plotting`, write the file.
+:mod:`dustmap.maps`, draw them with :mod:`dustmap.plot`, write the file
+(:class:`dustmap.io.atomic.AtomicOutput`).
 matplotlib is imported only inside the command body, so ``dustmap classify``
 and the other commands never load it.
 
@@ -9,18 +10,15 @@ Every error is one line ``Error: ...`` with a non-zero exit status and no
 traceback, and nothing is written: the output suffix and folder are checked
 and a temporary file is created in the output folder *before* anything is
 computed or drawn; the figure is saved into that temporary file and moved
-onto the output name with :func:`os.replace` only when complete.
+onto the output name only when complete.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
-
 import click
 
-from .maps import MAX_RESOLUTION, PANEL_ORDER, MapSettings
+from ..maps.grid import MAX_RESOLUTION, PANEL_ORDER, MapSettings
+from .common import CONTEXT, Command, OneLineUsageError, params_options, resolve_params
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 MAX_DPI = 1200
@@ -28,36 +26,14 @@ MIN_DPI = 20  # below ~10 dpi FreeType cannot size the fonts
 _DEFAULTS = MapSettings()
 
 
-class _UsageError(click.ClickException):
-    """A usage error as one ``Error: ...`` line, exit code 2 (as click's and ``dustmap classify``'s).
-
-    Exit codes: 2 = the command line cannot be parsed or names an unknown
-    panel / a conflicting combination; 1 = invalid input (out-of-range
-    values, bad parameter file, unsupported or unwritable output).
-    """
-
-    exit_code = 2
-
-
-class _OneLineCommand(click.Command):
-    """A command whose usage errors print as one ``Error:`` line (no usage block)."""
-
-    def parse_args(self, ctx, args):
-        try:
-            return super().parse_args(ctx, args)
-        except click.UsageError as exc:
-            raise _UsageError(exc.format_message()) from None
-
-
 def _default_output(panel: str | None) -> str:
     return f"dustmap_map_{panel if panel else 'all'}.png"
 
 
-def _prepare_output(path_text: str) -> tuple[Path, str, str]:
-    """Check suffix and folder; create the temporary file next to the output.
+def _check_output(path_text: str):
+    """Check the output's suffix and folder before anything is computed; return (path, format)."""
+    from pathlib import Path
 
-    Returns (output path, format, temporary file name).
-    """
     out = Path(path_text)
     fmt = FORMATS.get(out.suffix.lower())
     if fmt is None:
@@ -68,31 +44,11 @@ def _prepare_output(path_text: str) -> tuple[Path, str, str]:
     folder = out.parent
     if not folder.is_dir():
         raise click.ClickException(f"{out}: cannot write output (folder {folder} does not exist)")
-    if out.exists() and not os.access(out, os.W_OK):
-        raise click.ClickException(f"{out}: cannot write output (permission denied)")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
-    os.close(fd)
-    return out, fmt, tmp
+    return out, fmt
 
 
-def _file_mode() -> int:
-    """Permissions of a newly created file under the current umask (mkstemp makes 0600)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-def _remove(path: str) -> None:
-    try:
-        os.unlink(path)
-    except OSError:
-        pass
-
-
-@click.command(cls=_OneLineCommand, short_help="Draw the regime maps of Fig. 11: one panel or all eight.", context_settings={"help_option_names": ["-h", "--help"]})
+@click.command("map", cls=Command, short_help="Draw the regime maps of Fig. 11: one panel or all eight.", context_settings=CONTEXT)
+@params_options
 @click.option("--panel", "panel", metavar="NAME", default=None, help=f"Draw one panel: {', '.join(PANEL_ORDER)}.")
 @click.option("--all", "all_panels", is_flag=True, help="Draw the eight-panel figure (Fig. 11 layout).")
 @click.option(
@@ -103,9 +59,6 @@ def _remove(path: str) -> None:
     help="Output file; the format follows the suffix (.png, .pdf, .svg). "
     "Default: dustmap_map_<panel>.png or dustmap_map_all.png.",
 )
-@click.option("--params", "params_path", metavar="FILE", default=None, help="Parameter file (default: Güttler et al. 2010, Table 2).")
-@click.option("--set", "set_items", metavar="KEY=VALUE", multiple=True, help="Override a parameter (repeatable).")
-@click.option("--rm", "r_m", type=float, default=None, help="Critical mass ratio r_m (default: the parameter set's r_m = 10).")
 @click.option(
     "--resolution",
     type=int,
@@ -172,22 +125,17 @@ def map_command(
       dustmap map --panel pC -o pC.pdf
       dustmap map --all --resolution 600
     """
-    from .params import ParameterError, load_params, parse_set_options
-
     if (panel is None) == (not all_panels):
-        raise _UsageError("give exactly one of --panel NAME or --all")
+        raise OneLineUsageError("give exactly one of --panel NAME or --all")
     if panel is not None and panel not in PANEL_ORDER:
-        raise _UsageError(f"unknown panel '{panel}' (choose from {', '.join(PANEL_ORDER)})")
+        raise OneLineUsageError(f"unknown panel '{panel}' (choose from {', '.join(PANEL_ORDER)})")
     if resolution < 2:
         raise click.ClickException(f"--resolution must be >= 2, got {resolution}")
     if resolution > MAX_RESOLUTION:
         raise click.ClickException(f"--resolution must be <= {MAX_RESOLUTION}, got {resolution}")
     if not (MIN_DPI <= dpi <= MAX_DPI):
         raise click.ClickException(f"--dpi must lie in [{MIN_DPI}, {MAX_DPI}], got {dpi:g}")
-    try:
-        params = load_params(params_path, parse_set_options(list(set_items)) or None)
-    except ParameterError as exc:
-        raise click.ClickException(str(exc)) from None
+    params = resolve_params(params_path, set_items)
     settings = MapSettings(
         resolution=resolution,
         ratio_similar=ratio_similar,
@@ -196,7 +144,7 @@ def map_command(
         phi_compact=phi_compact,
         r_m=r_m,
     )
-    from .maps import validate_settings
+    from ..maps.grid import validate_settings
 
     try:
         validate_settings(settings, params)
@@ -204,25 +152,23 @@ def map_command(
         raise click.ClickException(_option_names(str(exc))) from None
     experiments = None
     if not no_experiments:
-        from .experiments import ExperimentsError, load_experiments
+        from ..maps.experiments import ExperimentsError, load_experiments
 
         try:
             experiments = load_experiments()
         except ExperimentsError as exc:
             raise click.ClickException(str(exc)) from None
 
-    out, fmt, tmp = _prepare_output(output or _default_output(panel))
+    out, fmt = _check_output(output or _default_output(panel))
+    from ..io.atomic import AtomicOutput
+
     try:
-        _draw_and_save(panel, params, settings, experiments, tmp, fmt, dpi)
-        os.chmod(tmp, _file_mode())
-        os.replace(tmp, out)
-    except BaseException as exc:
-        _remove(tmp)
-        if isinstance(exc, OSError):
-            raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
-        if isinstance(exc, MemoryError):
-            raise click.ClickException(f"not enough memory for --resolution {resolution}") from None
-        raise
+        with AtomicOutput(out, open_file=False) as target:  # created before anything is computed
+            _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi)
+    except OSError as exc:
+        raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
+    except MemoryError:
+        raise click.ClickException(f"not enough memory for --resolution {resolution}") from None
     click.echo(f"wrote {out}")
 
 
@@ -236,8 +182,8 @@ def _option_names(msg: str) -> str:
 
 
 def _draw_and_save(panel, params, settings, experiments, path: str, fmt: str, dpi: float) -> None:
-    from . import plotting
-    from .maps import compute_all, compute_panel
+    from .. import plot as plotting
+    from ..maps.grid import compute_all, compute_panel
 
     if panel is not None:
         fig = plotting.panel_figure(dpi=dpi)

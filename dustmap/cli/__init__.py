@@ -1,0 +1,50 @@
+"""Command-line interface: a thin shell over the library (parse, call, serialize).
+
+One module per command (:mod:`~dustmap.cli.classify`, :mod:`~dustmap.cli.outcome`,
+:mod:`~dustmap.cli.map`, :mod:`~dustmap.cli.params`) plus the shared
+:mod:`~dustmap.cli.common` (one-line errors, the parameter options, value
+parsing).  A command's module is imported only when that command runs, so
+``dustmap classify`` never loads the maps or matplotlib; serialization is in
+:mod:`dustmap.io`.  Documentation: ``docs/cli.md``.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import click
+
+from .. import __version__
+from .common import CONTEXT
+
+__all__ = ["main"]
+
+
+class _LazyGroup(click.Group):
+    """A group whose commands are imported only when they are used (CLI start-up)."""
+
+    _lazy = {
+        "classify": ("dustmap.cli.classify", "classify_cmd"),
+        "outcome": ("dustmap.cli.outcome", "outcome_cmd"),
+        "map": ("dustmap.cli.map", "map_command"),
+        "params": ("dustmap.cli.params", "params_cmd"),
+    }
+
+    def list_commands(self, ctx):
+        return sorted(set(super().list_commands(ctx)) | set(self._lazy))
+
+    def get_command(self, ctx, cmd_name):
+        if cmd_name in self._lazy and cmd_name not in self.commands:
+            module, attr = self._lazy[cmd_name]
+            self.add_command(getattr(importlib.import_module(module), attr), name=cmd_name)
+        return super().get_command(ctx, cmd_name)
+
+
+@click.group(cls=_LazyGroup, context_settings=CONTEXT)
+@click.version_option(__version__, "--version", prog_name="dustmap")
+def main() -> None:
+    """dustmap: the Güttler et al. (2010) dust-collision model.
+
+    Masses in g, velocities in cm/s, filling factors in (0, 1].  See
+    docs/cli.md for examples, the JSON format and shell completion.
+    """

@@ -1,0 +1,198 @@
+"""What every dustmap command shares: one-line errors, the parameter options, value parsing, output helpers.
+
+Exit codes: 0 = success; 1 = invalid input (out-of-range values, a bad
+parameter or batch file, an unwritable output); 2 = the command line cannot be
+parsed (unknown option, wrong number of values, a non-number, an invalid
+option value or combination).  Every error is one ``Error: ...`` line on
+stderr, never a traceback or a usage block.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import sys
+
+import click
+
+from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options
+
+__all__ = [
+    "CONTEXT",
+    "COMMAND_CONTEXT",
+    "OneLineUsageError",
+    "Command",
+    "fail",
+    "library_errors",
+    "params_options",
+    "resolve_params",
+    "parse_values",
+    "is_number",
+    "print_json",
+    "console",
+    "stderr_isatty",
+    "silence_stdout",
+]
+
+CONTEXT = {"help_option_names": ["-h", "--help"]}
+#: Negative numbers ("-1e-3") must reach the positional arguments (then the
+#: library names them) instead of being taken for unknown options.
+COMMAND_CONTEXT = {**CONTEXT, "ignore_unknown_options": True}
+VALUE_NAMES = ("m1", "m2", "v", "phi1", "phi2")
+
+
+class OneLineUsageError(click.ClickException):
+    """A usage error shown as a single ``Error: ...`` line (exit code 2, as click's)."""
+
+    exit_code = 2
+
+
+class Command(click.Command):
+    """A command whose usage errors print one ``Error: ...`` line, no usage dump."""
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        try:
+            return super().make_context(info_name, args, parent=parent, **extra)
+        except click.UsageError as exc:
+            raise OneLineUsageError(exc.format_message()) from None
+
+
+_NP_SCALAR_REPR = re.compile(r"np\.(?:float|int)\d*\(([^()]*)\)")
+
+
+def fail(exc: Exception) -> click.ClickException:
+    """One-line ``Error: ...`` (exit 1) from a library exception.
+
+    numpy >= 2 reprs scalars as ``np.float64(nan)``; show them as ``nan``.
+    """
+    msg = _NP_SCALAR_REPR.sub(r"\1", " ".join(str(exc).split()))
+    return click.ClickException(msg)
+
+
+def library_errors() -> tuple[type[Exception], ...]:
+    """The library's input errors, each turned into a one-line message by :func:`fail`."""
+    from ..io.batch import BatchInputError
+    from ..model.classify import InputError
+
+    return (InputError, ParameterError, BatchInputError)
+
+
+# ---------------------------------------------------------------------------
+# --params / --set / --rm
+# ---------------------------------------------------------------------------
+def _check_rm(ctx, param, value):
+    if value is None:
+        return None
+    if not (math.isfinite(value) and value >= 1):
+        raise click.BadParameter(f"the critical mass ratio must be a finite number >= 1, got {value:g}")
+    return value
+
+
+def _complete_set(ctx, param, incomplete):
+    from click.shell_completion import CompletionItem
+
+    return [CompletionItem(f"{k}=") for k in PARAM_SPECS if k.startswith(incomplete)]
+
+
+def params_options(f):
+    """The parameter options of every command: ``--params``, ``--set`` (repeatable) and ``--rm``."""
+    f = click.option(
+        "--rm",
+        "r_m",
+        type=float,
+        default=None,
+        callback=_check_rm,
+        metavar="R",
+        help="Critical mass ratio r_m (>= 1): different-sized if m_t > r_m m_p.  [default: r_m of the parameter set, 10]",
+    )(f)
+    f = click.option(
+        "--set",
+        "set_items",
+        multiple=True,
+        metavar="KEY=VALUE",
+        shell_complete=_complete_set,
+        help="Override one parameter of the set (repeatable), e.g. --set epsilon=0.2.",
+    )(f)
+    f = click.option(
+        "--params",
+        "params_path",
+        default=None,
+        metavar="NAME|FILE",
+        help="Parameter set: a shipped set by name (dustmap params --list) or a YAML file.  [default: guettler2010, Table 2]",
+    )(f)
+    return f
+
+
+def resolve_params(params_path, set_items):
+    """The Params of ``--params`` and ``--set``, or a one-line error."""
+    try:
+        return load_params(params_path, parse_set_options(list(set_items)) or None)
+    except ParameterError as exc:
+        raise fail(exc) from None
+
+
+# ---------------------------------------------------------------------------
+# positional values
+# ---------------------------------------------------------------------------
+def is_number(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
+    """Five numbers from the positional arguments, or None when absent and allowed."""
+    from ..model.classify import InputError, validate_inputs
+
+    for s in values:
+        if s.startswith("-") and not is_number(s):
+            raise OneLineUsageError(f"no such option: {s}")
+    if not values and allow_none:
+        return None
+    if len(values) != 5:
+        hint = " (or --input FILE)" if batch_hint else ""
+        raise OneLineUsageError(f"expected 5 values M1 M2 V PHI1 PHI2{hint}, got {len(values)}")
+    out = []
+    for name, s in zip(VALUE_NAMES, values):
+        try:
+            out.append(float(s))
+        except ValueError:
+            raise OneLineUsageError(f"{name} must be a number, got {s!r}") from None
+    try:
+        validate_inputs(*out)  # scalar check: messages without array indices
+    except InputError as exc:
+        raise fail(exc) from None
+    return out
+
+
+# ---------------------------------------------------------------------------
+# output
+# ---------------------------------------------------------------------------
+def print_json(obj, compact: bool = False) -> None:
+    click.echo(json.dumps(obj, allow_nan=False, indent=None if compact else 2))
+
+
+def console():
+    from rich.console import Console
+
+    return Console(highlight=False, emoji=False, soft_wrap=False)
+
+
+def stderr_isatty() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def silence_stdout() -> None:
+    """After a broken pipe (``| head``) keep Python from complaining at exit."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass

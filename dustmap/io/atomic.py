@@ -1,0 +1,129 @@
+"""Output files that are complete or absent: write to a temporary file beside the target, rename on success.
+
+The one place where dustmap creates an output file (batch results, figures,
+boundary documents).  :class:`AtomicOutput` writes into a hidden temporary
+file in the output's folder (so the final :func:`os.replace` is atomic on the
+same file system) and only renames it onto the output name when the ``with``
+block ends without an exception; on any exception (including
+``KeyboardInterrupt``) the temporary file is removed and an existing output
+is left untouched.
+
+Conventions:
+
+* an existing output keeps its permission bits; a new one gets the usual
+  ``0666 & ~umask`` (``mkstemp`` would give 0600); an existing output we may
+  not write is refused (``PermissionError``), not replaced;
+* a symbolic link is followed: the file it points to is replaced, the link
+  stays a link;
+* an existing output that is not a regular file (``/dev/stdout``, a FIFO, a
+  character device) is written directly, since it cannot be replaced.
+
+This module is a leaf (no dustmap imports).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import stat
+import tempfile
+from pathlib import Path
+from typing import IO
+
+__all__ = ["AtomicOutput", "new_file_mode"]
+
+
+def new_file_mode() -> int:
+    """Permissions of a newly created file under the current umask (mkstemp makes 0600)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+class AtomicOutput:
+    """Context manager for one output file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The output file.
+    binary : bool
+        Open the temporary file in binary mode (else UTF-8 text, ``\\n`` newlines).
+    open_file : bool
+        False: only create the temporary file and expose its name as
+        :attr:`path` (for writers that want a file name, such as ``savefig``).
+
+    Attributes
+    ----------
+    target : Path
+        Where the output ends up (symbolic links resolved).
+    path : str
+        The file to write now (the temporary file, or the target itself when
+        it is not a regular file).
+    file : file object or None
+        The open temporary file (``open_file=True``).
+    """
+
+    def __init__(self, path: str | os.PathLike, binary: bool = False, open_file: bool = True):
+        self.output = Path(path)
+        self.target = Path(os.path.realpath(self.output))
+        self.binary = binary
+        self.open_file = open_file
+        self.file: IO | None = None
+        self._tmp: str | None = None
+        self._mode: int | None = None
+
+    def __enter__(self) -> "AtomicOutput":
+        try:
+            st = os.stat(self.target)
+        except FileNotFoundError:
+            st = None
+        if st is not None and not stat.S_ISREG(st.st_mode):  # /dev/stdout, a FIFO: write in place
+            self.path = str(self.target)
+            if self.open_file:
+                self.file = open(self.path, "wb" if self.binary else "w", **({} if self.binary else {"encoding": "utf-8", "newline": "\n"}))
+            return self
+        if st is not None and not os.access(self.target, os.W_OK):
+            raise PermissionError(13, "Permission denied", str(self.output))
+        self._mode = stat.S_IMODE(st.st_mode) if st is not None else new_file_mode()
+        fd, self._tmp = tempfile.mkstemp(prefix=f".{self.target.name}.", suffix=".tmp", dir=self.target.parent)
+        self.path = self._tmp
+        if self.open_file:
+            self.file = os.fdopen(fd, "wb") if self.binary else io.open(fd, "w", encoding="utf-8", newline="\n")
+        else:
+            os.close(fd)
+        return self
+
+    def commit(self) -> None:
+        """Close and rename the temporary file onto the target (called on a clean exit)."""
+        if self.file is not None:
+            self.file.close()
+        if self._tmp is not None:
+            os.chmod(self._tmp, self._mode)
+            os.replace(self._tmp, self.target)
+            self._tmp = None
+
+    def discard(self) -> None:
+        """Close and remove the temporary file (called on any exception)."""
+        try:
+            if self.file is not None:
+                self.file.close()
+        except OSError:
+            pass
+        if self._tmp is not None:
+            try:
+                os.unlink(self._tmp)
+            except OSError:
+                pass
+            self._tmp = None
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            try:
+                self.commit()
+            except BaseException:
+                self.discard()
+                raise
+        else:
+            self.discard()
+        return False

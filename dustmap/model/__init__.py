@@ -1,0 +1,14 @@
+"""The collision model of Güttler et al. (2010): parameters, equations, outcome registry, panel rules.
+
+Modules, in dependency order (each imports only those above it):
+
+* :mod:`~dustmap.model.params` -- every parameter declared once; named sets; loading.
+* :mod:`~dustmap.model.physics` -- the paper's equations, one pure function each.
+* :mod:`~dustmap.model.regions` -- the mass/velocity limits of Sect. 4 that select rules.
+* :mod:`~dustmap.model.collision_types` -- the eight collision types (Fig. 10).
+* :mod:`~dustmap.model.products` -- what comes out, one function per outcome label.
+* :mod:`~dustmap.model.outcomes` -- the outcome registry (label, colour, products, equations).
+* :mod:`~dustmap.model.panels` -- the eight panel rule tables of Sect. 4.
+* :mod:`~dustmap.model.classify` -- input validation and the vectorized classification.
+* :mod:`~dustmap.model.outcome` -- classification plus products of every branch.
+"""

@@ -1,0 +1,434 @@
+"""Parameter sets: each parameter declared once, named sets, loading, validation and overrides.
+
+Every parameter of the model is declared once in :data:`PARAMETERS` (name,
+kind, CGS unit, bounds, meaning and source); the immutable :class:`Params`
+class is generated from that declaration, and so are the validation, the
+unit check of parameter files and the ``--set`` completion.
+
+Named parameter sets are YAML files shipped with the package (the top-level
+``configs/`` folder of a checkout, ``dustmap/configs/`` inside a wheel):
+``load_params("guettler2010")`` (the default: Table 2 of Güttler et al. 2010
+plus the fixed numbers of its Sects. 2-5), :func:`available_params` lists
+them.  A set is read, validated and cached once per process (``Params`` is
+immutable), so calling the library without ``params`` costs nothing extra.
+
+A parameter file is a mapping with a ``parameters`` mapping whose entries are
+either bare values or ``{value: ..., unit: ..., source: ...}`` mappings.  A
+file must define every key (missing and unknown keys are rejected); a stated
+unit must be dustmap's (no conversions); ``overrides`` change a few keys on
+top of a set.  Files are read with YAML's safe loader only
+(:mod:`dustmap.io.yamlfile`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass, field, make_dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load
+
+__all__ = [
+    "Params",
+    "ParamSpec",
+    "ParameterError",
+    "PARAMETERS",
+    "PARAM_SPECS",
+    "DEFAULT_SET",
+    "available_params",
+    "load_params",
+    "default_params_path",
+    "params_path",
+    "parse_set_options",
+]
+
+
+class ParameterError(ValueError):
+    """A parameter file or override is malformed or out of range."""
+
+
+# bounds: (lo, hi, lo_inclusive, hi_inclusive)
+_POS = (0.0, math.inf, False, False)  # > 0
+_FRAC = (0.0, 1.0, False, True)  # (0, 1]
+_NEG = (-math.inf, 0.0, False, False)  # < 0
+_NONNEG = (0.0, math.inf, True, False)  # >= 0
+_GE1 = (1.0, math.inf, True, False)  # >= 1
+_UNIT = (0.0, 1.0, True, True)  # [0, 1]
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """Declaration of one parameter.
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``"float"``, ``"floats"`` (a list of >= 3 positive numbers) or ``"choice"``.
+    unit : str
+        CGS unit as written in parameter files (``"1"``: dimensionless;
+        ``""``: a choice).
+    doc : str
+        Meaning and the place in the paper (or docs/model.md decision).
+    bounds : tuple
+        (lo, hi, lo_inclusive, hi_inclusive) for floats.
+    choices : tuple of str
+        Allowed values of a choice.
+    """
+
+    name: str
+    kind: str
+    unit: str
+    doc: str
+    bounds: tuple = _POS
+    choices: tuple = ()
+
+
+def _f(name, unit, doc, bounds=_POS):
+    return ParamSpec(name, "float", unit, doc, bounds)
+
+
+#: Every parameter, in file order.
+PARAMETERS: tuple[ParamSpec, ...] = (
+    # Table 2: monomer-grain properties
+    _f("a0", "cm", "monomer radius (Table 2)"),
+    _f("m0", "g", "monomer mass (Table 2; used in the erosion laws, D4)"),
+    _f("rho0", "g cm^-3", "monomer material density (Table 2)"),
+    _f("E0", "erg", "surface energy term of Eq. S2_threshold (Table 2)"),
+    _f("F_roll", "dyn", "rolling force (Table 2; E_roll = pi/2 a0 F_roll)"),
+    # Table 2: aggregate properties
+    _f("epsilon", "1", "coefficient of restitution (Table 2; D5)", _FRAC),
+    _f("G", "dyn cm^-2", "shear modulus of Eq. S2_threshold (Table 2)"),
+    _f("T", "dyn cm^-2", "tensile strength of Eq. centrifugal (Table 2)"),
+    _f("phi_c", "1", "critical filling factor: porous below, compact at or above (Sect. 4)", _FRAC),
+    _f("r_m", "1", "critical mass ratio: different-sized if m_t > r_m m_p (Table 2, Sect. 4)", _GE1),
+    _f("gamma", "cm^2 s g^-1", "penetration coefficient, Eq. penetration_depth"),
+    _f("E_t", "erg", "crater energy scale, Eq. S3_crater_volume"),
+    _f("E_min", "erg", "minimum energy for deep penetration, Eq. S3_threshold_porous_2"),
+    _f("phi_1", "1", "low-pressure filling factor, Eq. guettler_compr_curve", _FRAC),
+    _f("phi_2", "1", "high-pressure filling factor, Eq. guettler_compr_curve", _FRAC),
+    _f("Delta", "1", "width of the compression curve, Eq. guettler_compr_curve"),
+    _f("p_m", "dyn cm^-2", "mid pressure of the compression curve, Eq. guettler_compr_curve"),
+    _f("f_c", "1", "scale of phi_max, Eq. B1_phi_max_scale", _FRAC),
+    _f("nu_0", "1", "e-folding collision number at 20 cm/s, Eq. weidling_ff_increase"),
+    _f("lambda_frag", "1", "fragment size power-law index, n(a) ~ a^lambda (Sect. 3 F1)", (-4.0, 0.0, False, False)),
+    # fixed numbers of the text
+    _f("s1_energy_factor", "1", "hit-and-stick below this many E_roll (Sect. 3 S1)"),
+    _f("v_frag", "cm s^-1", "fragmentation threshold, Eq. canonic_frag_threshold"),
+    _f("v_erosion_porous", "cm s^-1", "erosion onset of a porous target (Sect. 3 F2)"),
+    _f("v_erosion_compact", "cm s^-1", "erosion onset of a compact target, Eq. 25ms"),
+    _f("erosion_porous_coeff", "1", "coefficient of Eq. mass_loss_erosion_porous (6/80)"),
+    _f("erosion_compact_coeff", "1", "coefficient of Eq. mass_loss_erosion_compact (8/550)"),
+    _f("erosion_mass_index", "1", "mass exponent of Eqs. mass_loss_erosion_porous/compact", _NONNEG),
+    _f("v_erosion_ref", "cm s^-1", "reference velocity of the erosion laws (100 cm/s)"),
+    _f("mu_v_ref", "cm s^-1", "reference velocity of Eqs. mu_v_exp and mu_v_ag-ag (100 cm/s)"),
+    _f("mu_exp_index", "1", "exponent of Eq. mu_v_exp (porous projectile on solid target)", _NEG),
+    _f("mu_agag_index", "1", "exponent of Eq. mu_v_ag-ag (aggregate-aggregate)", _NEG),
+    _f("s4_transfer_fraction", "1", "fraction of m_p transferred in S4 (Sect. 2.2.1, 2.3 %)", (0.0, 1.0, True, False)),
+    _f("compaction_factor", "1", "compaction of transferred mass in phi (Sects. 3, 5: 1.5)", _GE1),
+    _f("p_frag_b1", "1", "breakup probability inside B1 (Sect. 3 B1)", _UNIT),
+    _f("v_ref_weidling", "cm s^-1", "reference velocity of nu(v), Eq. weidling_ff_increase"),
+    _f("nu_index", "1", "exponent of nu(v), Eq. weidling_ff_increase (-4/5)", _NEG),
+    _f("f3_a", "1", "constant of Eqs. F3_vol_trans / F3_mass_trans"),
+    _f("f3_b", "s cm^-1", "velocity slope of Eqs. F3_vol_trans / F3_mass_trans"),
+    _f("ormel_exponent", "1", "exponent of Eq. porosity_S1 (Ormel et al. 2007)", _NONNEG),
+    _f("pP_s2_mass_max", "g", "pP: S2 below this projectile mass (Sect. 4 pP)"),
+    _f("pP_b2_mass_min", "g", "pP: B2 above this projectile mass (Sect. 4 pP)"),
+    _f("pC_s4_mass_min", "g", "pC: S4 above 100 cm/s from this projectile mass (Sect. 4 pC)"),
+    _f("exp4_mass_max", "g", "Exp 4 region: S2 with compaction up to this mass (Sect. 4 pC)"),
+    _f("exp4_v_max", "cm s^-1", "Exp 4 region: up to this velocity (Sect. 4 pC)"),
+    _f("exp18_p_stick", "1", "sticking probability inside the Exp 18 polygon (Sect. 4 pC)", _UNIT),
+    ParamSpec("exp18_polygon_v", "floats", "cm s^-1", "Exp 18 polygon vertices, velocities (Sect. 2.2.2)"),
+    ParamSpec("exp18_polygon_m", "floats", "g", "Exp 18 polygon vertices, masses (Sect. 2.2.2)"),
+    # interpretations (docs/model.md)
+    ParamSpec("s2_phi", "choice", "", "phi in E_cont of Eq. S2_threshold (D3)", choices=("min", "projectile", "target", "mean")),
+    ParamSpec("b1_breakup_body", "choice", "", "body that breaks in a B1 breakup (D10)", choices=("weaker", "target", "projectile")),
+    ParamSpec(
+        "f3_transfer_basis", "choice", "", "reading of Eq. F3_mass_trans (D7)", choices=("compact_volume", "porous_mass")
+    ),
+)
+
+#: name -> ParamSpec.
+PARAM_SPECS: dict[str, ParamSpec] = {s.name: s for s in PARAMETERS}
+
+#: Schema tag of parameter files (optional in user files; checked when present).
+SCHEMA = "dustmap-params/1"
+#: Name of the default parameter set.
+DEFAULT_SET = "guettler2010"
+_SET_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+_PY_TYPE = {"float": float, "floats": tuple, "choice": str}
+
+
+def _params_doc() -> str:
+    lines = [
+        "A validated, immutable parameter set (CGS units).",
+        "",
+        "Generated from :data:`PARAMETERS`; use :func:`load_params` to get one and",
+        ":meth:`replace` to derive a modified copy.  ``source`` is the file the set",
+        "was read from.",
+        "",
+        "Attributes",
+        "----------",
+    ]
+    for s in PARAMETERS:
+        unit = f" [{s.unit}]" if s.unit not in ("", "1") else ""
+        lines += [f"{s.name} : {_PY_TYPE[s.kind].__name__}", f"    {s.doc}{unit}"]
+    return "\n".join(lines)
+
+
+def _kappa(self) -> float:
+    """Mass-distribution index kappa = (lambda + 4) / 3 (Sect. 2.2.1, lambda = 3 kappa - 4)."""
+    return (self.lambda_frag + 4.0) / 3.0
+
+
+def _as_dict(self) -> dict[str, Any]:
+    """All parameter values as a plain dict (no ``source``)."""
+    return {k: getattr(self, k) for k in PARAM_SPECS}
+
+
+def _replace(self, **overrides: Any):
+    """Return a validated copy with ``overrides`` applied."""
+    return _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+
+
+Params = make_dataclass(
+    "Params",
+    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS] + [("source", str, field(default="<defaults>", compare=False))],
+    frozen=True,
+    namespace={"kappa": property(_kappa), "as_dict": _as_dict, "replace": _replace, "__doc__": _params_doc()},
+)
+Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pickling looks the class up here
+
+
+# --------------------------------------------------------------------------
+# validation
+# --------------------------------------------------------------------------
+def _check_keys(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
+    unknown = sorted(set(mapping) - set(PARAM_SPECS))
+    if unknown:
+        raise ParameterError(f"{where}: unknown parameter key '{unknown[0]}'")
+    return dict(mapping)
+
+
+def _coerce_float(key: str, value: Any, where: str) -> float:
+    if isinstance(value, str):
+        value = parse_number(value) if parse_number(value) is not None else value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {value!r}")
+    return value
+
+
+def _check_bounds(key: str, value: float, bounds: tuple, where: str) -> None:
+    lo, hi, lo_inc, hi_inc = bounds
+    ok_lo = value >= lo if lo_inc else value > lo
+    ok_hi = value <= hi if hi_inc else value < hi
+    if not (ok_lo and ok_hi):
+        if bounds == _POS:
+            raise ParameterError(f"{where}: parameter '{key}' must be > 0, got {value:g}")
+        lo_s = ("[" if lo_inc else "(") + f"{lo:g}"
+        hi_s = f"{hi:g}" + ("]" if hi_inc else ")")
+        raise ParameterError(f"{where}: parameter '{key}' must lie in {lo_s}, {hi_s}, got {value:g}")
+
+
+def _validate_one(key: str, value: Any, where: str) -> Any:
+    spec = PARAM_SPECS[key]
+    if isinstance(value, Mapping):
+        if "value" not in value:
+            raise ParameterError(f"{where}: parameter '{key}' is a mapping without 'value'")
+        extra = sorted(set(value) - {"value", "unit", "source"})
+        if extra:
+            raise ParameterError(f"{where}: parameter '{key}' has unknown field '{extra[0]}'")
+        value = value["value"]
+    if spec.kind == "float":
+        v = _coerce_float(key, value, where)
+        _check_bounds(key, v, spec.bounds, where)
+        return v
+    if spec.kind == "floats":
+        if not isinstance(value, (list, tuple)):
+            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {value!r}")
+        vals = tuple(_coerce_float(key, x, where) for x in value)
+        if len(vals) < 3:
+            raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
+        for x in vals:
+            _check_bounds(key, x, spec.bounds, where)
+        return vals
+    if not isinstance(value, str) or value not in spec.choices:
+        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {value!r}")
+    return value
+
+
+def _build(raw: Mapping[str, Any], where: str):
+    missing = [k for k in PARAM_SPECS if k not in raw]
+    if missing:
+        raise ParameterError(f"{where}: missing parameter key '{missing[0]}'")
+    vals = {k: _validate_one(k, raw[k], where) for k in PARAM_SPECS}
+    # cross-key consistency
+    if len(vals["exp18_polygon_v"]) != len(vals["exp18_polygon_m"]):
+        raise ParameterError(f"{where}: exp18_polygon_v and exp18_polygon_m must have the same length")
+    if not vals["phi_1"] < vals["phi_2"]:
+        raise ParameterError(f"{where}: parameter 'phi_1' must be smaller than 'phi_2'")
+    if not vals["pP_s2_mass_max"] < vals["pP_b2_mass_min"]:
+        raise ParameterError(f"{where}: parameter 'pP_s2_mass_max' must be smaller than 'pP_b2_mass_min'")
+    return Params(**vals, source=where)
+
+
+def _check_units(raw: Mapping[str, Any], where: str) -> None:
+    """A stated unit must be the declared one (no conversions are done)."""
+    for key, entry in raw.items():
+        if isinstance(entry, Mapping) and "unit" in entry and key in PARAM_SPECS:
+            unit = PARAM_SPECS[key].unit
+            if str(entry["unit"]).strip() != unit:
+                raise ParameterError(
+                    f"{where}: parameter '{key}' is given in {entry['unit']!r} but dustmap expects "
+                    f"{unit!r} (CGS; convert the value)"
+                )
+
+
+# --------------------------------------------------------------------------
+# files and named sets
+# --------------------------------------------------------------------------
+def _configs_dir() -> Path:
+    """The folder of the shipped sets: ``dustmap/configs`` in a wheel, else the checkout's ``configs/``."""
+    packaged = resources.files("dustmap") / "configs"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    return Path(__file__).resolve().parents[2] / "configs"
+
+
+def params_path(name: str) -> Path:
+    """Path of the shipped parameter set ``name``.
+
+    Raises
+    ------
+    ParameterError
+        If no set of that name is shipped.
+    """
+    if _SET_NAME.match(name) and name in available_params():
+        return _configs_dir() / f"{name}.yaml"
+    raise ParameterError(f"unknown parameter set '{name}' (shipped: {', '.join(available_params())})")
+
+
+def default_params_path() -> Path:
+    """Path of the packaged default set (``guettler2010.yaml``)."""
+    return params_path(DEFAULT_SET)
+
+
+@functools.lru_cache(maxsize=1)
+def available_params() -> tuple[str, ...]:
+    """Names of the shipped parameter sets (files ``configs/*.yaml`` with ``schema: dustmap-params/1``)."""
+    out = []
+    for path in sorted(_configs_dir().glob("*.yaml")):
+        head = path.read_text(encoding="utf-8")[:4096]
+        if re.search(rf"^schema:\s*{re.escape(SCHEMA)}\s*$", head, re.M):
+            out.append(path.stem)
+    return tuple(out)
+
+
+def _read_parameters(path: Path) -> dict[str, Any]:
+    where = str(path)
+    doc = read_yaml_file(path, "parameter file", ParameterError)
+    if not isinstance(doc, dict):
+        raise ParameterError(f"{where}: top level must be a mapping with a 'parameters' key")
+    extra = sorted(set(doc) - {"schema", "name", "description", "parameters"})
+    if extra:
+        raise ParameterError(f"{where}: unknown top-level key '{extra[0]}'")
+    if "schema" in doc and doc["schema"] != SCHEMA:
+        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {doc['schema']!r}")
+    pars = doc.get("parameters")
+    if not isinstance(pars, dict):
+        raise ParameterError(f"{where}: 'parameters' must be a mapping")
+    return pars
+
+
+def _load_file(path: Path):
+    raw = _read_parameters(path)
+    _check_keys(raw, str(path))
+    _check_units(raw, str(path))
+    return _build(raw, str(path))
+
+
+@functools.lru_cache(maxsize=None)
+def _load_named(name: str):
+    """A shipped set, read and validated once per process (Params is immutable)."""
+    return _load_file(params_path(name))
+
+
+def _is_set_name(source: str | Path) -> bool:
+    return isinstance(source, str) and bool(_SET_NAME.match(source)) and source in available_params()
+
+
+def _parse_override_value(key: str, value: Any) -> Any:
+    """Values given as text (``--set KEY=VALUE``) are parsed as YAML scalars/lists."""
+    if isinstance(value, str):
+        import yaml
+
+        try:
+            parsed = safe_yaml_load(value)
+        except yaml.YAMLError:
+            raise ParameterError(f"--set: cannot parse value for '{key}': {value!r}") from None
+        if parsed is None:
+            raise ParameterError(f"--set: empty value for '{key}'")
+        return parsed
+    return value
+
+
+def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] | None = None):
+    """Load and validate a parameter set.
+
+    Parameters
+    ----------
+    source : str or Path, optional
+        The name of a shipped set (:func:`available_params`, e.g.
+        ``"guettler2010"``) or the path of a complete parameter file.
+        ``None`` is the default set, Güttler et al. (2010) Table 2.  A string
+        that names a shipped set is the set; write ``./name`` for a file of
+        that name.
+    overrides : mapping, optional
+        ``{key: value}`` applied on top of the set; string values are parsed
+        as YAML (so ``"0.2"`` and ``"[1, 2, 3]"`` work).
+
+    Returns
+    -------
+    Params
+        Shipped sets are read once per process and shared (Params is immutable).
+
+    Raises
+    ------
+    ParameterError
+        Naming the file and key for unknown, missing, mistyped or out-of-range
+        entries, or a malformed file.
+    """
+    if source is None:
+        params = _load_named(DEFAULT_SET)
+    elif _is_set_name(source):
+        params = _load_named(source)
+    else:
+        params = _load_file(Path(source))
+    if overrides:
+        ov = _check_keys(overrides, "--set")
+        ov = {k: _parse_override_value(k, v) for k, v in ov.items()}
+        for k in ov:  # validate overrides with their own origin in the message
+            _validate_one(k, ov[k], "--set")
+        params = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+    return params
+
+
+def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
+    """Turn ``["KEY=VALUE", ...]`` into a dict, rejecting malformed items."""
+    out: dict[str, str] = {}
+    for item in items:
+        if "=" not in item:
+            raise ParameterError(f"--set: expected KEY=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        k = k.strip()
+        if k not in PARAM_SPECS:
+            raise ParameterError(f"--set: unknown parameter key '{k}'")
+        out[k] = v.strip()
+    return out
