@@ -32,7 +32,7 @@ from dustmap.maps import (
 from dustmap import GROWTH, LABELS, TYPES
 from dustmap.model.params import load_params
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 P = load_params()
 L = {name: i for i, name in enumerate(LABELS)}
 

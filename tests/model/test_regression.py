@@ -4,7 +4,7 @@ The golden file is ``tests/golden/grid.json`` (JSON + numpy.testing.assert_allcl
 pytest-regressions' num_regression would need pandas).  Regenerate it after a
 deliberate model change, documented in docs/model.md, with
 
-    DUSTMAP_REGEN=1 python -m pytest tests/test_regression.py
+    DUSTMAP_REGEN=1 python -m pytest tests/model/test_regression.py
 
 and review the diff before committing.  A missing golden file fails the test.
 """
@@ -35,7 +35,7 @@ def test_grid_covers_all_types():
     assert set(np.asarray(TYPES)[o.classification.ctype]) == set(TYPES)
 
 
-GOLDEN = Path(__file__).parent / "golden" / "grid.json"
+GOLDEN = Path(__file__).resolve().parents[1] / "golden" / "grid.json"
 INT_KEYS = ("type", "label", "alt_label")
 
 

@@ -12,7 +12,7 @@ from click.testing import CliRunner
 
 from dustmap.cli import main
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 FAST = ["--resolution", "40", "--dpi", "40"]
 MAGIC = {".png": b"\x89PNG", ".pdf": b"%PDF", ".svg": b"<?xml"}
 

@@ -15,7 +15,7 @@ repository's pytest addopts pass ``--mpl --mpl-baseline-path=tests/baseline``).
 Regenerate the baselines after an intended change of the drawing (then look
 at them before committing)::
 
-    python -m pytest tests/test_plotting.py --mpl-generate-path=tests/baseline
+    python -m pytest tests/plot/test_figures.py --mpl-generate-path=tests/baseline
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ from dustmap.plot import (
     panel_figure,
 )
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 P = load_params()
 PINNED_MPL = "3.11.2"
 pinned_only = pytest.mark.skipif(
