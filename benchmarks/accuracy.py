@@ -42,173 +42,16 @@ discretisation of the map, not the model.
 
 from __future__ import annotations
 
-import math
 import statistics
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
-from dustmap.maps import PANEL_ORDER, MapSettings, compute_panel, panel_filling_factors, refine_panel, validate_settings
-from dustmap import TYPES
-from dustmap.model.outcomes import region_key
-from dustmap.model.panels import PanelInputs, evaluate_panel, label_growth
+from dustmap.maps import PANEL_ORDER, MapSettings, compute_panel, refine_panel
 
-__all__ = [
-    "BISECT_STEPS",
-    "Scan",
-    "exact_scan",
-    "compare",
-    "study",
-    "throughput_vs_batch",
-    "plot",
-]
+from benchmarks.reference import BISECT_STEPS, Reference, Scan, reference
 
-#: Bisection steps per breakpoint: 2^-34 of a scan step, < 1e-13 of the axis.
-BISECT_STEPS = 34
-#: Points per evaluation block (as dustmap.maps.CHUNK_PIXELS).
-_BLOCK = 1 << 18
-
-
-# --------------------------------------------------------------------------
-# panel evaluation on grids and points (library functions only)
-# --------------------------------------------------------------------------
-class _Panel:
-    """One panel with the quantities the maps hold fixed (docs/model.md D2)."""
-
-    def __init__(self, panel: str, params, settings: MapSettings):
-        self.panel = panel
-        self.params = params
-        self.settings = settings
-        validate_settings(settings, params)
-        self.ratio = float(settings.ratio_different if panel[1].isupper() else settings.ratio_similar)
-        self.phip, self.phit = panel_filling_factors(panel, settings)
-        self.ctype = TYPES.index(panel)
-        self.lm = (math.log10(settings.m_range[0]), math.log10(settings.m_range[1]))
-        self.lv = (math.log10(settings.v_range[0]), math.log10(settings.v_range[1]))
-
-    def mass(self, y):
-        """Axis fraction (0..1) -> projectile mass [g]."""
-        return 10.0 ** (self.lm[0] + np.asarray(y, dtype=float) * (self.lm[1] - self.lm[0]))
-
-    def vel(self, x):
-        """Axis fraction (0..1) -> velocity [cm/s]."""
-        return 10.0 ** (self.lv[0] + np.asarray(x, dtype=float) * (self.lv[1] - self.lv[0]))
-
-    def keys(self, mp, v) -> np.ndarray:
-        """Region key at broadcast (mp, v): (n, 1) x (1, k) grids or 1-D points."""
-        mp = np.asarray(mp, dtype=float)
-        v = np.asarray(v, dtype=float)
-        c = PanelInputs(mp, mp * self.ratio, v, self.phip, self.phit, self.params, m_mu_s1=mp)
-        lab, alt, _ = evaluate_panel(self.panel, c)
-        vb = np.broadcast_to(v, lab.shape)
-        g = label_growth(lab, self.ctype, vb, self.params)
-        return region_key(lab, alt, g)
-
-    def grid_keys(self, mp: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """(len(mp), len(v)) region keys, in blocks of rows."""
-        out = np.empty((mp.size, v.size), dtype=np.int16)
-        step = max(1, _BLOCK // v.size)
-        for i in range(0, mp.size, step):
-            out[i : i + step] = self.keys(mp[i : i + step, None], v[None, :])
-        return out
-
-    def point_keys(self, mp: np.ndarray, v: np.ndarray) -> np.ndarray:
-        out = np.empty(mp.size, dtype=np.int16)
-        for i in range(0, mp.size, _BLOCK):
-            out[i : i + _BLOCK] = self.keys(mp[i : i + _BLOCK], v[i : i + _BLOCK])
-        return out
-
-
-# --------------------------------------------------------------------------
-# the reference: exact breakpoints along lines
-# --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Scan:
-    """Exact region changes along ``n`` parallel lines (rows or columns).
-
-    Positions are axis fractions (0..1).  ``line_pos[l]`` is where line l
-    crosses the other axis; breakpoints are sorted by (line, pos).
-    """
-
-    axis: str  # "row": lines of constant mass, positions in velocity; "col": the reverse
-    line_pos: np.ndarray
-    start_key: np.ndarray
-    bp_line: np.ndarray
-    bp_pos: np.ndarray
-    bp_left: np.ndarray
-    bp_right: np.ndarray
-    dex: float  # decades spanned by the position axis
-
-    @property
-    def n(self) -> int:
-        return int(self.line_pos.size)
-
-
-def exact_scan(pan: _Panel, n_lines: int, n_scan: int, axis: str) -> Scan:
-    """Scan ``n_lines`` lines (at the centres of ``n_lines`` equal bands) at
-    ``n_scan + 1`` points each, then bisect every change of region key."""
-    lines = (np.arange(n_lines) + 0.5) / n_lines
-    pos = np.arange(n_scan + 1) / n_scan
-    if axis == "row":
-        grid = pan.grid_keys(pan.mass(lines), pan.vel(pos))  # (lines, scan)
-        dex = pan.lv[1] - pan.lv[0]
-    else:
-        grid = pan.grid_keys(pan.mass(pos), pan.vel(lines)).T.copy()  # -> (lines, scan)
-        dex = pan.lm[1] - pan.lm[0]
-    li, jj = np.nonzero(grid[:, 1:] != grid[:, :-1])
-    k_lo = grid[li, jj]
-    k_hi = grid[li, jj + 1]
-    lo = pos[jj].copy()
-    hi = pos[jj + 1].copy()
-    li = li.astype(np.int64)
-    for _ in range(BISECT_STEPS):
-        mid = 0.5 * (lo + hi)
-        fixed = lines[li]
-        if axis == "row":
-            k = pan.point_keys(pan.mass(fixed), pan.vel(mid))
-        else:
-            k = pan.point_keys(pan.mass(mid), pan.vel(fixed))
-        left = k == k_lo
-        right = (k == k_hi) & ~left
-        third = ~left & ~right  # a region between the two: the bracket holds two changes, split it
-        lo_n = np.where(left, mid, lo)
-        hi_n = np.where(left, hi, mid)
-        kh_n = np.where(third, k, k_hi)
-        t = np.flatnonzero(third)
-        lo = np.concatenate([lo_n, mid[t]])
-        hi = np.concatenate([hi_n, hi[t]])
-        k_lo = np.concatenate([k_lo, k[t]])
-        k_hi = np.concatenate([kh_n, k_hi[t]])
-        li = np.concatenate([li, li[t]])
-    bp = 0.5 * (lo + hi)
-    order = np.lexsort((bp, li))
-    li, bp, k_lo, k_hi = li[order], bp[order], k_lo[order], k_hi[order]
-    return Scan(
-        axis=axis,
-        line_pos=lines,
-        start_key=grid[:, 0].copy(),
-        bp_line=li,
-        bp_pos=bp,
-        bp_left=k_lo,
-        bp_right=k_hi,
-        dex=float(dex),
-    )
-
-
-@dataclass(frozen=True)
-class Reference:
-    rows: Scan
-    cols: Scan
-    seconds: float
-
-
-def reference(panel: str, params, settings: MapSettings, n_lines: int, n_scan: int) -> Reference:
-    pan = _Panel(panel, params, settings)
-    t0 = time.perf_counter()
-    rows = exact_scan(pan, n_lines, n_scan, "row")
-    cols = exact_scan(pan, n_lines, n_scan, "col")
-    return Reference(rows, cols, time.perf_counter() - t0)
+__all__ = ["compare", "study"]
 
 
 # --------------------------------------------------------------------------
@@ -387,6 +230,7 @@ def compare(mkey: np.ndarray, ref: Reference) -> dict:
     }
 
 
+
 # --------------------------------------------------------------------------
 # timing
 # --------------------------------------------------------------------------
@@ -400,6 +244,48 @@ def _median_time(fn, repeats: int, min_total: float = 0.0):
         fn()
         ts.append(time.perf_counter() - t0)
     return statistics.median(ts), out
+
+
+def _panel_study(panel, params, s, raster, base, levels, ref_lines, ref_scan, repeats) -> dict:
+    """Both methods on one panel against its exact reference."""
+    ref = reference(panel, params, s, ref_lines, ref_scan)
+    res = {"reference_seconds": ref.seconds, "raster": [], "refine": []}
+    for n in raster:
+        reps = repeats if n <= 2048 else max(1, min(3, repeats))
+        t, pm = _median_time(lambda: compute_panel(panel, params, s.replace(resolution=n)), reps, min_total=0.2)
+        res["raster"].append({"resolution": n, "seconds": t, "evaluations": n * n, **compare(pm.region_key(), ref)})
+        del pm
+    for lev in levels:
+        t, rp = _median_time(lambda: refine_panel(panel, params, s, base=base, levels=lev), repeats, min_total=0.2)
+        acc = compare(rp.region_key(), ref)
+        res["refine"].append({"levels": lev, "resolution": rp.resolution, "seconds": t, "evaluations": rp.n_evaluated, **acc})
+        del rp
+    return res
+
+
+def _all_panels(per_panel: dict, methods=("raster", "refine")) -> dict:
+    """All panels together: total time, mean accuracy, worst boundary point."""
+    panels = list(per_panel)
+    agg = {}
+    for method in methods:
+        rows = []
+        for k in range(len(per_panel[panels[0]][method])):
+            entries = [per_panel[p][method][k] for p in panels]
+            rows.append(
+                {
+                    "resolution": entries[0]["resolution"],
+                    **({"levels": entries[0]["levels"]} if "levels" in entries[0] else {}),
+                    "seconds": sum(e["seconds"] for e in entries),
+                    "evaluations": sum(e["evaluations"] for e in entries),
+                    "misclassified": float(np.mean([e["misclassified"] for e in entries])),
+                    "area_uncertainty": float(np.mean([e["area_uncertainty"] for e in entries])),
+                    "err_mean_dex": float(np.nanmean([e["err_mean_dex"] for e in entries])),
+                    "err_max_dex": float(np.nanmax([e["err_max_dex"] for e in entries])),
+                    "unmatched": float(np.mean([e["unmatched"] for e in entries])),
+                }
+            )
+        agg[method] = rows
+    return agg
 
 
 def study(
@@ -433,185 +319,13 @@ def study(
         "panels": {},
     }
     for panel in panels:
-        ref = reference(panel, params, s, ref_lines, ref_scan)
-        res = {"reference_seconds": ref.seconds, "raster": [], "refine": []}
-        for n in raster:
-            reps = repeats if n <= 2048 else max(1, min(3, repeats))
-            t, pm = _median_time(lambda: compute_panel(panel, params, s.replace(resolution=n)), reps, min_total=0.2)
-            acc = compare(pm.region_key(), ref)
-            res["raster"].append({"resolution": n, "seconds": t, "evaluations": n * n, **acc})
-            del pm
-        for lev in levels:
-            t, rp = _median_time(lambda: refine_panel(panel, params, s, base=base, levels=lev), repeats, min_total=0.2)
-            acc = compare(rp.region_key(), ref)
-            res["refine"].append(
-                {"levels": lev, "resolution": rp.resolution, "seconds": t, "evaluations": rp.n_evaluated, **acc}
-            )
-            del rp
-        out["panels"][panel] = res
+        res = out["panels"][panel] = _panel_study(panel, params, s, raster, base, levels, ref_lines, ref_scan, repeats)
         r_last, f_last = res["raster"][-1], res["refine"][-1]
         log(
-            f"  accuracy {panel}: reference {ref.seconds:.1f} s; raster {r_last['resolution']}: "
+            f"  accuracy {panel}: reference {res['reference_seconds']:.1f} s; raster {r_last['resolution']}: "
             f"{r_last['seconds'] * 1e3:.0f} ms, {r_last['misclassified']:.1e} misclassified; "
             f"refine {f_last['resolution']}: {f_last['seconds'] * 1e3:.0f} ms, {f_last['misclassified']:.1e}"
         )
-    # all panels together: total time, mean accuracy
     if len(out["panels"]) > 1:
-        agg = {}
-        for method in ("raster", "refine"):
-            rows = []
-            for k in range(len(out["panels"][panels[0]][method])):
-                entries = [out["panels"][p][method][k] for p in panels]
-                rows.append(
-                    {
-                        "resolution": entries[0]["resolution"],
-                        **({"levels": entries[0]["levels"]} if method == "refine" else {}),
-                        "seconds": sum(e["seconds"] for e in entries),
-                        "evaluations": sum(e["evaluations"] for e in entries),
-                        "misclassified": float(np.mean([e["misclassified"] for e in entries])),
-                        "area_uncertainty": float(np.mean([e["area_uncertainty"] for e in entries])),
-                        "err_mean_dex": float(np.nanmean([e["err_mean_dex"] for e in entries])),
-                        "err_max_dex": float(np.nanmax([e["err_max_dex"] for e in entries])),
-                        "unmatched": float(np.mean([e["unmatched"] for e in entries])),
-                    }
-                )
-            agg[method] = rows
-        out["all"] = agg
+        out["all"] = _all_panels(out["panels"])
     return out
-
-
-def throughput_vs_batch(sample, params, sizes, fn, min_time: float = 0.25, best_of: int = 3) -> list[dict]:
-    """Collisions per second of ``fn(m1, m2, v, phi1, phi2, params)`` against batch size.
-
-    For each size the batch is the first ``n`` collisions of ``sample``; calls
-    are repeated until ``min_time`` has passed, the best of ``best_of`` such
-    groups is kept.
-    """
-    m1, m2, v, f1, f2 = sample
-    out = []
-    for n in sizes:
-        args = (m1[:n], m2[:n], v[:n], f1[:n], f2[:n])
-        fn(*args, params)
-        best = math.inf
-        for _ in range(best_of):
-            k = 0
-            t0 = time.perf_counter()
-            while True:
-                fn(*args, params)
-                k += 1
-                dt = time.perf_counter() - t0
-                if dt >= min_time or (n >= 1_000_000 and k >= 1):
-                    break
-            best = min(best, dt / k)
-        out.append({"batch": int(n), "seconds_per_call": best, "per_second": n / best})
-    return out
-
-
-# --------------------------------------------------------------------------
-# the chart
-# --------------------------------------------------------------------------
-_C_RASTER = "#1f5fa8"
-_C_REFINE = "#c0392b"
-_C_OUTCOME = "#6c3483"
-
-
-def _mark_points(ax, xs, ys, labels, color, dx=4, dy=4):
-    for x, y, t in zip(xs, ys, labels):
-        ax.annotate(t, (x, y), textcoords="offset points", xytext=(dx, dy), fontsize=6, color=color)
-
-
-def _log_axes(ax):
-    from matplotlib.ticker import LogLocator, NullFormatter
-
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_locator(LogLocator(base=10.0, numticks=12))
-        axis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(2, 10) * 0.1, numticks=12))
-        axis.set_minor_formatter(NullFormatter())
-    ax.grid(True, which="major", lw=0.4, color="0.85")
-    ax.tick_params(labelsize=8)
-
-
-def plot(acc: dict, thr: dict, path, targets: dict | None = None) -> None:
-    """Write the three-panel speed-accuracy chart to ``path`` (PNG, 200 dpi)."""
-    from matplotlib.figure import Figure
-    from matplotlib.lines import Line2D
-
-    fig = Figure(figsize=(13.0, 4.8), dpi=200, layout="constrained")
-    ax0, ax1, ax2 = fig.subplots(1, 3)
-    names = list(acc["panels"])
-    shown = [p for p in ("pP", "pC") if p in names] or names[:2]
-    marks = [("o", "--"), ("s", "-.")]
-    series = [(f"panel {p}", acc["panels"][p], marks[i], 0.9) for i, p in enumerate(shown)]
-    if "all" in acc:
-        series.append((f"all {len(names)} panels (times summed, errors averaged)", acc["all"], ("D", "-"), 1.8))
-    main = series[-1][0]
-    for name, data, (mk, ls), lw in series:
-        for method, color in (("raster", _C_RASTER), ("refine", _C_REFINE)):
-            rows = data[method]
-            t = np.array([r["seconds"] for r in rows])
-            f = np.array([max(r["misclassified"], 1e-9) for r in rows])
-            e = np.array([r["err_mean_dex"] for r in rows])
-            alpha = 1.0 if name == main else 0.55
-            ax0.plot(t, f, ls=ls, marker=mk, ms=3.5, lw=lw, color=color, alpha=alpha)
-            ax1.plot(t, e, ls=ls, marker=mk, ms=3.5, lw=lw, color=color, alpha=alpha)
-            if name == main:
-                emax = np.array([r["err_max_dex"] for r in rows])
-                ax1.plot(t, emax, ls=":", marker=mk, ms=3.0, lw=0.9, color=color, mfc="white")
-                up = method == "raster"
-                keep = [i for i, r in enumerate(rows) if up or r["resolution"] >= 1024]
-                lab = [str(rows[i]["resolution"]) for i in keep]
-                _mark_points(ax0, t[keep], f[keep], lab, color, dx=-2 if up else 3, dy=5 if up else -9)
-                _mark_points(ax1, t[keep], e[keep], lab, color, dx=-2 if up else 3, dy=5 if up else -9)
-    ax0.set_xscale("log")
-    ax0.set_yscale("log")
-    ax0.set_xlabel("computation time [s] (one panel; all panels: summed)")
-    ax0.set_ylabel("misclassified fraction of the log-log panel area")
-    ax0.set_title("Map accuracy against time", fontsize=10)
-    ax1.set_xscale("log")
-    ax1.set_yscale("log")
-    ax1.set_xlabel("computation time [s] (one panel; all panels: summed)")
-    ax1.set_ylabel("boundary position error [dex]")
-    ax1.set_title("Boundary position error against time", fontsize=10)
-    for ax in (ax0, ax1):
-        _log_axes(ax)
-    handles = [
-        Line2D([], [], color=_C_RASTER, lw=1.8, label="raster: compute_panel (numbers: pixels per axis)"),
-        Line2D([], [], color=_C_REFINE, lw=1.8, label=f"refine: refine_panel, {acc['refine_base']}$^2$ base (effective pixels)"),
-    ]
-    handles += [Line2D([], [], color="0.3", marker=mk, ls=ls, lw=lw, ms=3.5, label=name) for name, _, (mk, ls), lw in series]
-    ax0.legend(handles=handles, fontsize=6.5, loc="lower left", framealpha=0.92)
-    h1 = [
-        Line2D([], [], color="0.3", marker="D", ls="-", lw=1.8, ms=3.5, label="mean over all exact boundary points"),
-        Line2D([], [], color="0.3", marker="D", ls=":", lw=0.9, ms=3.0, mfc="white", label="maximum (worst boundary point)"),
-    ]
-    ax1.legend(handles=h1, fontsize=6.5, loc="lower left", framealpha=0.92)
-
-    # throughput against batch size
-    for key, color, lab in (("classify", _C_RASTER, "dustmap.classify"), ("outcome", _C_OUTCOME, "dustmap.outcome (with products)")):
-        rows = thr.get(key) or []
-        if rows:
-            ax2.plot([r["batch"] for r in rows], [r["per_second"] for r in rows], marker="o", ms=3.5, lw=1.3, color=color, label=lab)
-    if thr.get("oracle_per_second"):
-        ax2.axhline(thr["oracle_per_second"], color="0.35", ls="--", lw=1.0, label="scalar oracle (tests/oracle.py)")
-    if targets:
-        if targets.get("classify"):
-            ax2.axhline(targets["classify"], color=_C_RASTER, ls=":", lw=1.0, label=f"target, classify: {targets['classify'] / 1e6:g} M/s")
-        if targets.get("outcome"):
-            ax2.axhline(targets["outcome"], color=_C_OUTCOME, ls=":", lw=1.0, label=f"target, outcome: {targets['outcome'] / 1e6:g} M/s")
-    half = thr.get("half_peak_batch")
-    if half:
-        ax2.axvline(half, color="0.55", lw=0.8, ls="-")
-        ax2.axvspan(0.5, half, color="0.94", zorder=0)
-        ax2.text(half / 1.4, 0.10, "per-call overhead\ndominates", transform=ax2.get_xaxis_transform(),
-                 ha="right", va="center", fontsize=7, color="0.3")
-        ax2.text(half * 1.4, 0.47, f"half of peak\nat ~{half:.0f}\nper call", transform=ax2.get_xaxis_transform(),
-                 ha="left", va="center", fontsize=7, color="0.3")
-    ax2.set_xscale("log")
-    ax2.set_yscale("log")
-    ax2.set_xlim(0.5, max(r["batch"] for r in thr["classify"]) * 2)
-    ax2.set_xlabel("batch size [collisions per call]")
-    ax2.set_ylabel("throughput [collisions / s]")
-    ax2.set_title("Throughput against batch size (one core)", fontsize=10)
-    _log_axes(ax2)
-    ax2.legend(fontsize=6.5, loc="lower right", framealpha=0.92)
-    fig.savefig(path, dpi=200)

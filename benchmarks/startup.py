@@ -110,6 +110,17 @@ def measure_startup(repeats: int = 7, cases: dict[str, list[str]] | None = None,
     }
 
 
+def run(ctx) -> dict:
+    """The benchmark-suite entry (:mod:`benchmarks.run`): start-up ratios and the worst dustmap case."""
+    quick_cases = {k: CASES[k] for k in CASES if "json" in k}
+    st = measure_startup(repeats=ctx.cfg["startup_repeats"], cases=quick_cases if ctx.quick else None)
+    st["source"] = "benchmarks/startup.py measure_startup()"
+    worst = max((v, k) for k, v in st["ratios"].items() if k.startswith("dustmap"))
+    st["worst"], st["worst_ratio"] = worst[1], worst[0]
+    ctx.log(f"start-up: worst {worst[1]} {worst[0]:.2f}x the bare imports ({st['baseline_s'] * 1e3:.0f} ms)")
+    return st
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)

@@ -1,0 +1,183 @@
+"""Why each target is met or missed, in words computed from the measured numbers (for docs/performance.md).
+
+One function per target key in :data:`EXPLAIN`; a new benchmark adds its
+target's explanation there.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["EXPLAIN", "explain", "proposals", "stages_text"]
+
+
+def stages_text(pr: dict, n: int) -> str:
+    st = pr.get("stages") or {}
+    return "; ".join(f"{k} {v['seconds'] / n * 1e9:.0f} ns ({v['share'] * 100:.0f}%)" for k, v in st.items())
+
+
+def _outcome_batch_note(bs: dict) -> str:
+    rows = bs.get("outcome") or []
+    if len(rows) < 2:
+        return ""
+    best = max(rows, key=lambda r: r["per_second"])
+    last = rows[-1]
+    if best["batch"] == last["batch"] or best["per_second"] < 1.15 * last["per_second"]:
+        return ""
+    return (
+        f"  Against batch size it peaks at {best['per_second'] / 1e6:.1f} M/s for {best['batch']:.0e} collisions per call "
+        f"and falls to {last['per_second'] / 1e6:.1f} M/s at {last['batch']:.0e} (factor "
+        f"{best['per_second'] / last['per_second']:.1f}): `outcome` works in chunks of `dustmap.model.classify.CHUNK` "
+        "collisions like `classify`, so the drop is the cost of allocating and first touching the result "
+        "arrays of all three branches (about 0.3 kB per collision) and the out-of-cache copies into them."
+    )
+
+
+def _classify_throughput(res: dict) -> str:
+    t = res["targets"]
+    cl, bsc = res["classify"], res["batch_scaling"]
+    ops = res.get("numpy_op_ns", {})
+    ns = 1e9 / cl["per_second"]
+    nprof = res["profiles"]["classify"]["n"]
+    opstxt = ", ".join(f"`{k}` {v:.2f}" for k, v in ops.items())
+    return (
+        f"{ns:.0f} ns per collision.  Per collision (profile of {nprof:.0e}, cProfile adds a little): "
+        f"{stages_text(res['profiles']['classify'], nprof)}.  "
+        "`classify` works chunk by chunk: order the bodies, type them, sort the chunk by type, evaluate each "
+        "type's thresholds (radii, reduced mass and radius, fractional powers) and its rule cascade with whole-array "
+        "numpy operations, scatter back, add growth colours.  No single numpy operation dominates: the largest "
+        "stage, the thresholds and cascades, is itself spread over about ten threshold functions and the "
+        "rule cascade; the time is the sum of a few dozen elementwise passes.  For scale, on this machine "
+        "one pass costs (ns per element, 65536 "
+        f"doubles): {opstxt}."
+        + ("" if t["classify_throughput"]["pass"] else
+           f"  The target needs {1e9 / t['classify_throughput']['target']:.0f} ns, {ns - 1e9 / t['classify_throughput']['target']:.0f} ns less.")
+        + (f"  The same code reaches {bsc['peak_per_second'] / 1e6:.1f} M/s on batches of {bsc['peak_batch']:.0e} "
+           "(right panel of the chart): a batch of 1e7 also allocates and first touches ~0.5 GB of result "
+           "arrays and works out of cache when it copies the chunks' results into them."
+           if bsc["peak_per_second"] > cl["per_second"] * 1.03 else "")
+    )
+
+
+def _classify_vs_scalar(res: dict) -> str:
+    t = res["targets"]
+    cl, orc = res["classify"], res["oracle"]
+    ops = res.get("numpy_op_ns", {})
+    ns = 1e9 / cl["per_second"]
+    need = orc["per_collision_s"] / 100 * 1e9
+    return (
+        f"The oracle is plain Python at {orc['per_collision_s'] * 1e6:.2f} us per collision "
+        f"({orc['per_second'] / 1e3:.0f} k/s): it computes only the thresholds of the collision's own panel and stops "
+        "at the first rule that holds, so it is a lean scalar baseline.  The ratio is the vectorized per-collision "
+        f"time ({ns:.0f} ns) against it: {orc['ratio']:.0f}x"
+        + (f".  100x means {need:.0f} ns per collision ({100 / orc['per_collision_s'] / 1e6:.0f} M/s), "
+           f"{ns / need:.1f}x faster than now.  The fractional powers alone (two cube roots for the radii, "
+           "three powers for Eqs. S2_threshold/centrifugal: ~5 passes of `x ** (1/3)`, "
+           f"{5 * ops.get('x ** (1/3)', float('nan')):.0f} ns) would take a large part of that budget, and every other "
+           "stage of the table would have to nearly vanish; within numpy that is not realistic, a compiled "
+           "kernel is (see below)."
+           if not t["classify_vs_scalar"]["pass"] else ".")
+        + f"  Agreement of the two on the subsample (type and outcome labels): {orc['agreement'] * 100:.2f}%."
+    )
+
+
+def _outcome_throughput(res: dict) -> str:
+    bsc = res["batch_scaling"]
+    return (
+        f"{1e9 / res['outcome']['per_second']:.0f} ns per collision: `outcome` is `classify` plus the products of every "
+        "branch (both outcomes of a probabilistic rule and the B1 breakup variant), each branch computed on the "
+        f"collisions that have it.  Per collision: {stages_text(res['profiles']['outcome'], res['profiles']['outcome']['n'])}."
+        + _outcome_batch_note(bsc)
+    )
+
+
+def _peak_memory_batch(res: dict) -> str:
+    m = res["memory"]
+    return (
+        f"The CLI batch path holds one chunk of 100000 rows at a time: {m['cli_batch_peak_mib']:.0f} MiB peak for "
+        f"{m['n']:.0e} collisions ({m['cli_input_mib']:.0f} MiB input, {m['cli_output_mib']:.0f} MiB output file), against "
+        f"{m['cli_single_collision_peak_mib']:.0f} MiB for a single-collision command (the interpreter and imports).  "
+        f"A library loop over caller-made chunks of 100000 peaks at {m['library_chunked_peak_mib']:.0f} MiB; one "
+        f"`classify` call on all {m['n']:.0e} in-memory arrays at {m['library_whole_batch_peak_mib']:.0f} MiB (inputs "
+        "and outputs are whole arrays; the temporaries stay chunked)."
+    )
+
+
+def _panel_2000(res: dict) -> str:
+    pn = res["panels"]
+    return (
+        f"Slowest panel {pn['slowest']} ({pn['slowest_median_s'] * 1e3:.0f} ms, median of {pn['repeats']}); "
+        + ", ".join(f"{k} {v['median_s'] * 1e3:.0f}" for k, v in pn["per_panel"].items())
+        + " ms.  Thresholds are computed once per mass row; per pixel only the rule comparisons and the growth lookup remain."
+    )
+
+
+def _map_all_png(res: dict) -> str:
+    mp = res["profiles"].get("map_all")
+    return (
+        f"{res['map_all']['median_s']:.2f} s wall for start-up, eight 1000 x 1000 panels, region labels, threshold "
+        "lines, experiment boxes and the PNG"
+        + (": " + "; ".join(f"{k} {v['seconds']:.2f} s ({v['share'] * 100:.0f}%)" for k, v in mp["stages"].items()) + "."
+           if mp else " (quick mode: not profiled).")
+    )
+
+
+def _startup_ratio(res: dict) -> str:
+    st = res["startup"]
+    return (
+        f"Baseline `python -c \"import numpy, click, yaml, rich\"` {st['baseline_s'] * 1e3:.0f} ms; worst case "
+        f"{st['worst']} at {st['worst_ratio']:.2f}x (median of {st.get('repeats', '?')} fresh processes, {st.get('source', '')})."
+    )
+
+
+#: target key -> explanation function.
+EXPLAIN = {
+    "classify_throughput": _classify_throughput,
+    "classify_vs_scalar": _classify_vs_scalar,
+    "outcome_throughput": _outcome_throughput,
+    "peak_memory_batch": _peak_memory_batch,
+    "panel_2000": _panel_2000,
+    "map_all_png": _map_all_png,
+    "startup_ratio": _startup_ratio,
+}
+
+
+def explain(res: dict) -> dict[str, str]:
+    """Where the time goes / why a target is missed, per target present in ``res["targets"]``."""
+    return {key: EXPLAIN[key](res) if key in EXPLAIN else "" for key in res["targets"]}
+
+
+def proposals(res: dict) -> list[str]:
+    t = res["targets"]
+    if t["classify_throughput"]["pass"] and t["classify_vs_scalar"]["pass"]:
+        return []
+    top = res["profiles"]["classify"]["top"][0]
+    ops = res.get("numpy_op_ns", {})
+    ns = 1e9 / res["classify"]["per_second"]
+    gap = ns - 1e9 / t["classify_throughput"]["target"]
+    L = [
+        "### Missed classification target(s): what would close the gap",
+        "",
+        "The benchmark does not change the classification code.  In the profile no single function has more than "
+        f"{top['share'] * 100:.0f}% of the own time (`{top['function'].split('(')[-1].rstrip(')')}`); the cost is the sum of "
+        "many whole-array passes.  Options for the owner of `dustmap/model/classify.py` and `dustmap/model/panels.py`:",
+        "",
+    ]
+    if not t["classify_throughput"]["pass"]:
+        L.append(
+            f"* 10 M/s: the gap is {gap:.0f} ns per collision, the cost of about {gap / ops.get('np.where(mask, x, y)', math.nan):.1f} "
+            f"`np.where` or {gap / ops.get('x ** (1/3)', math.nan):.1f} `x ** (1/3)` passes (see the costs above).  Candidates from the stage table: input validation, body ordering "
+            "(`order_bodies`: two `np.where` and two min/max), the growth colours, and the gathers and scatters "
+            "of the sort by type.  Two other changes were tried once during development on this machine (not "
+            "part of this run) and changed the throughput by 2% or less: a branch-free rule cascade "
+            "(`np.maximum` over `condition * (K - k)`) in place of the `np.where` chain of `evaluate_panel`, and "
+            "internal chunk sizes from 8192 to 1048576 instead of 65536."
+        )
+    if not t["classify_vs_scalar"]["pass"]:
+        L.append(
+            "* 100x the scalar oracle: trimming passes is not enough.  It needs a compiled per-collision kernel "
+            "(numba, or a small C/Cython extension; a new dependency) that walks each collision's rule list with "
+            "early exit, as the oracle does, and computes only the thresholds that the rules reach."
+        )
+    L.append("")
+    return L
