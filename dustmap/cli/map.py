@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import click
 
-from ..maps.grid import MAX_RESOLUTION, PANEL_ORDER, MapSettings
+from ..maps.settings import MAX_RESOLUTION, PANEL_ORDER, MapSettings
 from .common import CONTEXT, Command, OneLineUsageError, params_options, resolve_params
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
@@ -96,21 +96,7 @@ def _check_output(path_text: str):
 )
 @click.option("--no-experiments", is_flag=True, help="Do not draw the Table 1 experiment boxes.")
 @click.option("--dpi", type=float, default=200.0, show_default=True, help=f"Dots per inch of the output ({MIN_DPI} ... {MAX_DPI}; PDF/SVG: of the embedded image).")
-def map_command(
-    panel,
-    all_panels,
-    output,
-    params_path,
-    set_items,
-    r_m,
-    resolution,
-    ratio_similar,
-    ratio_different,
-    phi_porous,
-    phi_compact,
-    no_experiments,
-    dpi,
-) -> None:
+def map_command(panel, all_panels, output, params_path, set_items, r_m, no_experiments, dpi, **held) -> None:
     """Draw the regime maps of Fig. 11 (Güttler et al. 2010).
 
     Projectile mass (1e-12..1e2 g) against collision velocity (1e-4..1e4
@@ -125,6 +111,24 @@ def map_command(
       dustmap map --panel pC -o pC.pdf
       dustmap map --all --resolution 600
     """
+    _check_options(panel, all_panels, held["resolution"], dpi)
+    params = resolve_params(params_path, set_items)
+    settings = _settings(params, r_m, **held)
+    experiments = None if no_experiments else _experiments()
+    out, fmt = _check_output(output or _default_output(panel))
+    from ..io.atomic import AtomicOutput
+
+    try:
+        with AtomicOutput(out, open_file=False) as target:  # created before anything is computed
+            _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi)
+    except OSError as exc:
+        raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
+    except MemoryError:
+        raise click.ClickException(f"not enough memory for --resolution {held['resolution']}") from None
+    click.echo(f"wrote {out}")
+
+
+def _check_options(panel, all_panels, resolution: int, dpi: float) -> None:
     if (panel is None) == (not all_panels):
         raise OneLineUsageError("give exactly one of --panel NAME or --all")
     if panel is not None and panel not in PANEL_ORDER:
@@ -135,41 +139,27 @@ def map_command(
         raise click.ClickException(f"--resolution must be <= {MAX_RESOLUTION}, got {resolution}")
     if not (MIN_DPI <= dpi <= MAX_DPI):
         raise click.ClickException(f"--dpi must lie in [{MIN_DPI}, {MAX_DPI}], got {dpi:g}")
-    params = resolve_params(params_path, set_items)
-    settings = MapSettings(
-        resolution=resolution,
-        ratio_similar=ratio_similar,
-        ratio_different=ratio_different,
-        phi_porous=phi_porous,
-        phi_compact=phi_compact,
-        r_m=r_m,
-    )
-    from ..maps.grid import validate_settings
 
+
+def _settings(params, r_m, **held) -> MapSettings:
+    """The validated MapSettings of the held-fixed options (errors name the option)."""
+    from ..maps.settings import validate_settings
+
+    settings = MapSettings(r_m=r_m, **held)
     try:
         validate_settings(settings, params)
     except ValueError as exc:
         raise click.ClickException(_option_names(str(exc))) from None
-    experiments = None
-    if not no_experiments:
-        from ..maps.experiments import ExperimentsError, load_experiments
+    return settings
 
-        try:
-            experiments = load_experiments()
-        except ExperimentsError as exc:
-            raise click.ClickException(str(exc)) from None
 
-    out, fmt = _check_output(output or _default_output(panel))
-    from ..io.atomic import AtomicOutput
+def _experiments():
+    from ..maps.experiments import ExperimentsError, load_experiments
 
     try:
-        with AtomicOutput(out, open_file=False) as target:  # created before anything is computed
-            _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi)
-    except OSError as exc:
-        raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
-    except MemoryError:
-        raise click.ClickException(f"not enough memory for --resolution {resolution}") from None
-    click.echo(f"wrote {out}")
+        return load_experiments()
+    except ExperimentsError as exc:
+        raise click.ClickException(str(exc)) from None
 
 
 def _option_names(msg: str) -> str:

@@ -2,7 +2,8 @@
 
 No matplotlib here; drawing is :mod:`dustmap.plot`.
 
-* :mod:`~dustmap.maps.grid` -- map settings (what a map holds fixed, D2), the raster :func:`compute_panel`.
+* :mod:`~dustmap.maps.settings` -- what a map holds fixed (D2) and the panel layout.
+* :mod:`~dustmap.maps.grid` -- the raster map, :func:`compute_panel`.
 * :mod:`~dustmap.maps.refine` -- adaptive (quadtree) refinement, :func:`refine_panel`.
 * :mod:`~dustmap.maps.geometry` -- boundaries and label anchors of a raster map.
 * :mod:`~dustmap.maps.experiments` -- Table 1 as data (loading and validation).
@@ -11,14 +12,12 @@ No matplotlib here; drawing is :mod:`dustmap.plot`.
 
 from .boxes import ExperimentShape, experiment_shapes
 from .geometry import Boundaries, Region, panel_boundaries, region_labels
-from .grid import (
+from .grid import PanelMap, compute_all, compute_panel
+from .settings import (
     MAX_RESOLUTION,
     PANEL_GRID,
     PANEL_ORDER,
     MapSettings,
-    PanelMap,
-    compute_all,
-    compute_panel,
     panel_description,
     panel_filling_factors,
     panel_is_different,

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from .grid import MapSettings, check_panel
+from .settings import MapSettings, check_panel
 
 __all__ = ["ExperimentShape", "experiment_shapes"]
 

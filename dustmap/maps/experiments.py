@@ -48,7 +48,7 @@ from typing import Any, Iterable, Mapping
 
 from ..io.yamlfile import parse_number, read_yaml_file
 from ..model.outcomes import LABELS as OUTCOMES
-from .grid import PANEL_ORDER as PANELS
+from .settings import PANEL_ORDER as PANELS
 
 __all__ = [
     "Experiment",

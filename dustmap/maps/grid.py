@@ -19,190 +19,32 @@ and the quantities the maps hold fixed (docs/model.md D2):
 
 Mass is passed to :class:`~dustmap.model.panels.PanelInputs` as an (n_m, 1)
 column and velocity as a (1, n_v) row, so every threshold is computed once per
-mass row and each pixel costs only the rule comparisons.  No matplotlib here.
+mass row and each pixel costs only the rule comparisons.  The settings (what a
+map holds fixed) are :mod:`dustmap.maps.settings`.  No matplotlib here.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.collision_types import TYPES, type_description
+from ..model.collision_types import TYPES
 from ..model.outcomes import LABELS, region_key
 from ..model.panels import PanelInputs, evaluate_panel, label_growth
 from ..model.params import Params, load_params
+from .settings import (
+    PANEL_ORDER,
+    MapSettings,
+    check_panel,
+    log_grid,
+    panel_filling_factors,
+    panel_is_different,
+    panel_ratio,
+    validate_settings,
+)
 
-__all__ = [
-    "MAX_RESOLUTION",
-    "PANEL_ORDER",
-    "PANEL_GRID",
-    "CHUNK_PIXELS",
-    "MapSettings",
-    "PanelMap",
-    "panel_description",
-    "panel_filling_factors",
-    "panel_is_different",
-    "panel_ratio",
-    "log_grid",
-    "validate_settings",
-    "check_panel",
-    "compute_panel",
-    "compute_all",
-]
-
-
-#: Fig. 11 layout, row by row: similar-sized type (left column) next to its
-#: different-sized counterpart (right column), in the order of the Sect. 4
-#: panel paragraphs (pp/pP, cc/cC, cp/cP, pc/pC).
-PANEL_GRID: tuple[tuple[str, str], ...] = (("pp", "pP"), ("cc", "cC"), ("cp", "cP"), ("pc", "pC"))
-#: The eight panels in reading order of the composite figure.
-PANEL_ORDER: tuple[str, ...] = tuple(name for row in PANEL_GRID for name in row)
-
-#: Largest grid accepted (10^8 pixels per panel, about 1.2 GB of arrays).
-MAX_RESOLUTION = 10000
-
-
-def panel_is_different(panel: str) -> bool:
-    """True for the different-sized panels (capital target letter)."""
-    check_panel(panel)
-    return panel[1].isupper()
-
-
-def panel_description(panel: str) -> str:
-    """Plain-words name of a panel, e.g. ``"porous projectile, compact target"``."""
-    check_panel(panel)
-    return type_description(panel, size=False)
-
-
-def check_panel(panel: str) -> None:
-    if panel not in TYPES:
-        raise ValueError(f"unknown panel {panel!r} (allowed: {' '.join(PANEL_ORDER)})")
-
-
-# --------------------------------------------------------------------------
-# settings
-# --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class MapSettings:
-    """What a regime map holds fixed, and its grid (docs/model.md D2, docs/maps.md).
-
-    Attributes
-    ----------
-    resolution : int
-        Pixels along each axis (n_m = n_v = resolution), 2 ... MAX_RESOLUTION.
-    m_range : (float, float)
-        Projectile mass range [g] of the vertical axis (default 1e-12 .. 1e2).
-    v_range : (float, float)
-        Collision velocity range [cm s^-1] of the horizontal axis (1e-4 .. 1e4).
-    ratio_similar : float
-        m_t / m_p in the similar-sized panels; must lie in [1, r_m].
-    ratio_different : float
-        m_t / m_p in the different-sized panels; must exceed r_m.
-    phi_porous : float
-        Filling factor of a porous body; must lie in (0, phi_c).
-    phi_compact : float
-        Filling factor of a compact body; must lie in [phi_c, 1].
-    r_m : float or None
-        Critical mass ratio; ``None`` uses the parameter set's ``r_m``.
-    """
-
-    resolution: int = 1000
-    m_range: tuple[float, float] = (1.0e-12, 1.0e2)
-    v_range: tuple[float, float] = (1.0e-4, 1.0e4)
-    ratio_similar: float = 1.0
-    ratio_different: float = 1.0e6
-    phi_porous: float = 0.15
-    phi_compact: float = 0.64
-    r_m: float | None = None
-
-    def replace(self, **changes) -> "MapSettings":
-        """A copy with ``changes`` applied (not validated until used)."""
-        return replace(self, **changes)
-
-
-def _finite_positive(name: str, value) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(x) or x <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return x
-
-
-def validate_settings(settings: MapSettings, params: Params) -> float:
-    """Check the held-fixed assumptions against the parameter set.
-
-    A ratio or filling factor on the wrong side of r_m or phi_c would make a
-    panel silently show another collision type, so this is an error.
-
-    Returns
-    -------
-    float
-        The critical mass ratio r_m in force.
-
-    Raises
-    ------
-    ValueError
-        With a one-line message naming the setting.
-    """
-    res = settings.resolution
-    if isinstance(res, bool) or not isinstance(res, (int, np.integer)) or not 2 <= res <= MAX_RESOLUTION:
-        raise ValueError(f"resolution must be an integer in [2, {MAX_RESOLUTION}], got {res!r}")
-    for name, rng in (("m_range", settings.m_range), ("v_range", settings.v_range)):
-        try:
-            lo, hi = rng
-        except (TypeError, ValueError):
-            raise ValueError(f"{name} must be a pair (min, max), got {rng!r}") from None
-        lo = _finite_positive(f"{name} min", lo)
-        hi = _finite_positive(f"{name} max", hi)
-        if not lo < hi:
-            raise ValueError(f"{name} must have min < max, got {rng!r}")
-    r_m = params.r_m
-    if settings.r_m is not None:
-        try:
-            r_m = float(settings.r_m)
-        except (TypeError, ValueError):
-            raise ValueError(f"r_m must be a finite number >= 1, got {settings.r_m!r}") from None
-    if not (math.isfinite(r_m) and r_m >= 1):
-        raise ValueError(f"r_m must be a finite number >= 1, got {r_m:g}")
-    rs = _finite_positive("ratio_similar", settings.ratio_similar)
-    rd = _finite_positive("ratio_different", settings.ratio_different)
-    if not 1.0 <= rs <= r_m:
-        raise ValueError(
-            f"ratio_similar must lie in [1, r_m = {r_m:g}] for the similar-sized panels, got {rs:g}"
-        )
-    if not rd > r_m:
-        raise ValueError(
-            f"ratio_different must exceed r_m = {r_m:g} for the different-sized panels, got {rd:g}"
-        )
-    pp = _finite_positive("phi_porous", settings.phi_porous)
-    pc = _finite_positive("phi_compact", settings.phi_compact)
-    if not pp < params.phi_c:
-        raise ValueError(f"phi_porous must be below phi_c = {params.phi_c:g} (porous), got {pp:g}")
-    if not params.phi_c <= pc <= 1.0:
-        raise ValueError(f"phi_compact must lie in [phi_c = {params.phi_c:g}, 1] (compact), got {pc:g}")
-    return float(r_m)
-
-
-def panel_filling_factors(panel: str, settings: MapSettings) -> tuple[float, float]:
-    """(phi_p, phi_t) a panel is drawn with."""
-    check_panel(panel)
-    phi = {"p": settings.phi_porous, "c": settings.phi_compact}
-    return float(phi[panel[0]]), float(phi[panel[1].lower()])
-
-
-def panel_ratio(panel: str, settings: MapSettings) -> float:
-    return float(settings.ratio_different if panel_is_different(panel) else settings.ratio_similar)
-
-
-def log_grid(lo: float, hi: float, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Pixel edges and centres, uniform in log10 (centres = geometric means of edges)."""
-    le = np.linspace(math.log10(lo), math.log10(hi), n + 1)
-    lc = 0.5 * (le[:-1] + le[1:])
-    return 10.0**le, 10.0**lc
+__all__ = ["CHUNK_PIXELS", "PanelMap", "compute_panel", "compute_all"]
 
 
 # --------------------------------------------------------------------------
@@ -360,26 +202,7 @@ def compute_panel(panel: str, params: Params | None = None, settings: MapSetting
     v_edges, v = log_grid(*s.v_range, n)
     ratio = panel_ratio(panel, s)
     phip, phit = panel_filling_factors(panel, s)
-    ctype = TYPES.index(panel)
-    label = np.empty((n, n), dtype=np.int8)
-    alt = np.empty((n, n), dtype=np.int8)
-    p_label = np.empty((n, n), dtype=float)
-    growth = np.empty((n, n), dtype=np.int8)
-    alt_growth = np.empty((n, n), dtype=np.int8)
-    g_table = _growth_table(ctype, v, p)
-    vrow = v[None, :]
-    # blocks of mass rows keep the per-pixel temporaries in cache; each block
-    # is one PanelInputs with an (n_rows, 1) mass column and the (1, n_v) row
-    step = max(1, CHUNK_PIXELS // n)
-    for i0 in range(0, n, step):
-        i1 = min(i0 + step, n)
-        mcol = m[i0:i1, None]
-        inputs = PanelInputs(mcol, mcol * ratio, vrow, phip, phit, p, m_mu_s1=mcol)
-        lab, al, pl = evaluate_panel(panel, inputs)
-        label[i0:i1], alt[i0:i1], p_label[i0:i1] = lab, al, pl
-        _apply_growth(g_table, lab, growth[i0:i1])
-        _apply_growth(g_table, al, alt_growth[i0:i1])
-    hatched = alt >= 0
+    fields = _evaluate_grid(panel, p, m, v, ratio, phip, phit)
     return PanelMap(
         panel=panel,
         settings=s,
@@ -392,13 +215,31 @@ def compute_panel(panel: str, params: Params | None = None, settings: MapSetting
         velocity=v,
         mass_edges=m_edges,
         velocity_edges=v_edges,
-        label=label,
-        alt=alt,
-        p_label=p_label,
-        growth=growth,
-        alt_growth=alt_growth,
-        hatched=hatched,
+        hatched=fields["alt"] >= 0,
+        **fields,
     )
+
+
+def _evaluate_grid(panel: str, p: Params, m, v, ratio: float, phip: float, phit: float) -> dict[str, np.ndarray]:
+    """label, alt, p_label, growth, alt_growth on the (len(m), len(v)) grid, in blocks of mass rows.
+
+    The blocks keep the per-pixel temporaries in cache; each block is one
+    PanelInputs with an (n_rows, 1) mass column and the (1, n_v) velocity row.
+    """
+    n_m, n_v = m.size, v.size
+    out = {k: np.empty((n_m, n_v), dtype=np.int8) for k in ("label", "alt", "growth", "alt_growth")}
+    out["p_label"] = np.empty((n_m, n_v), dtype=float)
+    g_table = _growth_table(TYPES.index(panel), v, p)
+    vrow = v[None, :]
+    step = max(1, CHUNK_PIXELS // n_v)
+    for i0 in range(0, n_m, step):
+        i1 = min(i0 + step, n_m)
+        mcol = m[i0:i1, None]
+        lab, al, pl = evaluate_panel(panel, PanelInputs(mcol, mcol * ratio, vrow, phip, phit, p, m_mu_s1=mcol))
+        out["label"][i0:i1], out["alt"][i0:i1], out["p_label"][i0:i1] = lab, al, pl
+        _apply_growth(g_table, lab, out["growth"][i0:i1])
+        _apply_growth(g_table, al, out["alt_growth"][i0:i1])
+    return out
 
 
 def compute_all(params: Params | None = None, settings: MapSettings | None = None) -> dict[str, PanelMap]:

@@ -17,7 +17,8 @@ from ..model.collision_types import TYPES
 from ..model.outcomes import region_key
 from ..model.panels import PanelInputs, evaluate_panel, label_growth
 from ..model.params import Params, load_params
-from .grid import CHUNK_PIXELS, MapSettings, PanelMap, check_panel, compute_panel, log_grid
+from .grid import CHUNK_PIXELS, PanelMap, compute_panel
+from .settings import MapSettings, check_panel, log_grid
 
 __all__ = ["MAX_REFINED_RESOLUTION", "RefinedLevel", "RefinedPanel", "refine_panel"]
 
@@ -182,7 +183,7 @@ def refine_panel(
     ``levels`` levels.  The points are the pixel centres of the finer grid
     (the same numbers :func:`compute_panel` uses at that resolution) and are
     evaluated with the library's panel rules on 1-D point arrays
-    (:class:`~dustmap.panels.PanelInputs`, :func:`~dustmap.panels.evaluate_panel`).
+    (:class:`~dustmap.model.panels.PanelInputs`, :func:`~dustmap.model.panels.evaluate_panel`).
 
     Only pixels near a boundary are evaluated, so the cost grows with the
     boundary length (~ resolution) instead of the area (~ resolution**2).
@@ -214,98 +215,91 @@ def refine_panel(
     s = MapSettings() if settings is None else settings
     coarse = compute_panel(panel, p, s.replace(resolution=base))  # validates base and the settings
     n0 = int(base)
-    ctype = TYPES.index(panel)
-    ratio, phip, phit = coarse.ratio, coarse.phi_p, coarse.phi_t
     r0, c0 = np.divmod(np.arange(n0 * n0, dtype=np.int64), n0)
     out = [
         RefinedLevel(
-            0,
-            n0,
-            r0.astype(np.int32),
-            c0.astype(np.int32),
-            coarse.label.ravel(),
-            coarse.alt.ravel(),
-            coarse.p_label.ravel(),
-            coarse.growth.ravel(),
-            coarse.alt_growth.ravel(),
+            0, n0, r0.astype(np.int32), c0.astype(np.int32), coarse.label.ravel(), coarse.alt.ravel(),
+            coarse.p_label.ravel(), coarse.growth.ravel(), coarse.alt_growth.ravel(),
         )
     ]
     key0 = coarse.region_key()
-    # level 0: flag pixels with a differing neighbour (dense)
-    flag = np.zeros((n0, n0), dtype=bool)
-    d = key0[:, 1:] != key0[:, :-1]
-    flag[:, 1:] |= d
-    flag[:, :-1] |= d
-    d = key0[1:, :] != key0[:-1, :]
-    flag[1:, :] |= d
-    flag[:-1, :] |= d
-    d = key0[1:, 1:] != key0[:-1, :-1]
-    flag[1:, 1:] |= d
-    flag[:-1, :-1] |= d
-    d = key0[1:, :-1] != key0[:-1, 1:]
-    flag[1:, :-1] |= d
-    flag[:-1, 1:] |= d
-    fr, fc = np.nonzero(flag)
+    fr, fc = np.nonzero(_flag_dense(key0))
     lookup: list = [None]  # per level k >= 1: (sorted ids, keys, n_k)
     n = n0
     for k in range(1, levels + 1):
-        if fr.size == 0:  # nothing to refine: the finer levels are empty
-            empty = np.empty(0, dtype=np.int32)
-            out.append(RefinedLevel(k, n * 2, empty, empty, empty.astype(np.int8), empty.astype(np.int8),
-                                    empty.astype(float), empty.astype(np.int8), empty.astype(np.int8)))
-            lookup.append((empty.astype(np.int64), empty.astype(np.int16), n * 2))
-            n *= 2
-            continue
         n *= 2
-        # the 2 x 2 children of the flagged pixels, sorted by id
-        rows = (2 * fr[:, None] + np.array([0, 0, 1, 1])).ravel()
-        cols = (2 * fc[:, None] + np.array([0, 1, 0, 1])).ravel()
-        ids = rows.astype(np.int64) * n + cols
-        order = np.argsort(ids, kind="stable")
-        rows, cols, ids = rows[order].astype(np.int32), cols[order].astype(np.int32), ids[order]
-        _, m_c = log_grid(*s.m_range, n)
-        _, v_c = log_grid(*s.v_range, n)
-        lab = np.empty(ids.size, dtype=np.int8)
-        alt = np.empty(ids.size, dtype=np.int8)
-        pl = np.empty(ids.size, dtype=float)
-        for a in range(0, ids.size, CHUNK_PIXELS):
-            b = min(a + CHUNK_PIXELS, ids.size)
-            mp = m_c[rows[a:b]]
-            vv = v_c[cols[a:b]]
-            inputs = PanelInputs(mp, mp * ratio, vv, phip, phit, p, m_mu_s1=mp)
-            lab[a:b], alt[a:b], pl[a:b] = evaluate_panel(panel, inputs)
-        vv = v_c[cols]
-        growth = label_growth(lab, ctype, vv, p)
-        alt_growth = np.where(alt >= 0, label_growth(alt, ctype, vv, p), np.int8(-1)).astype(np.int8)
-        lv = RefinedLevel(k, n, rows, cols, lab, alt, pl, growth, alt_growth)
+        lv = _evaluate_children(panel, coarse, p, s, k, n, fr, fc)
         out.append(lv)
-        key = lv.key
-        lookup.append((ids, key, n))
-        if k == levels:
-            break
-        # flag evaluated pixels and their neighbours wherever the two differ
-        flagged = []
-        for di, dj in _NEIGHBOURS:
-            nr = rows + di
-            nc = cols + dj
-            ok = (nr >= 0) & (nr < n) & (nc >= 0) & (nc < n)
-            src = np.flatnonzero(ok)
-            nk = _lookup(lookup, key0, k, nr[src], nc[src])
-            diff = src[nk != key[src]]
-            if diff.size:
-                flagged.append(ids[diff])
-                flagged.append(nr[diff].astype(np.int64) * n + nc[diff])
-        f = np.unique(np.concatenate(flagged)) if flagged else np.empty(0, dtype=np.int64)
-        fr, fc = np.divmod(f, n)
+        lookup.append((lv.ids, lv.key, n))
+        if k == levels or lv.rows.size == 0:
+            continue
+        fr, fc = _flag_sparse(lv, lookup, key0, k)
     return RefinedPanel(
         panel=panel,
         settings=s,
         params=p,
         r_m=coarse.r_m,
-        ratio=ratio,
-        phi_p=phip,
-        phi_t=phit,
+        ratio=coarse.ratio,
+        phi_p=coarse.phi_p,
+        phi_t=coarse.phi_t,
         base=n0,
         resolution=n0 * 2**levels,
         levels=tuple(out),
     )
+
+
+def _flag_dense(key0: np.ndarray) -> np.ndarray:
+    """Pixels of the coarse grid with a differing 8-neighbour."""
+    flag = np.zeros(key0.shape, dtype=bool)
+    for a, b in (
+        ((slice(None), slice(1, None)), (slice(None), slice(None, -1))),
+        ((slice(1, None), slice(None)), (slice(None, -1), slice(None))),
+        ((slice(1, None), slice(1, None)), (slice(None, -1), slice(None, -1))),
+        ((slice(1, None), slice(None, -1)), (slice(None, -1), slice(1, None))),
+    ):
+        d = key0[a] != key0[b]
+        flag[a] |= d
+        flag[b] |= d
+    return flag
+
+
+def _evaluate_children(panel, coarse: PanelMap, p, s: MapSettings, k: int, n: int, fr, fc) -> RefinedLevel:
+    """Level ``k`` (``n`` pixels per axis): the 2 x 2 children of the flagged pixels (fr, fc), sorted by id."""
+    rows = (2 * fr[:, None] + np.array([0, 0, 1, 1])).ravel()
+    cols = (2 * fc[:, None] + np.array([0, 1, 0, 1])).ravel()
+    ids = rows.astype(np.int64) * n + cols
+    order = np.argsort(ids, kind="stable")
+    rows, cols = rows[order].astype(np.int32), cols[order].astype(np.int32)
+    _, m_c = log_grid(*s.m_range, n)
+    _, v_c = log_grid(*s.v_range, n)
+    lab = np.empty(rows.size, dtype=np.int8)
+    alt = np.empty(rows.size, dtype=np.int8)
+    pl = np.empty(rows.size, dtype=float)
+    for a in range(0, rows.size, CHUNK_PIXELS):
+        b = min(a + CHUNK_PIXELS, rows.size)
+        mp = m_c[rows[a:b]]
+        inputs = PanelInputs(mp, mp * coarse.ratio, v_c[cols[a:b]], coarse.phi_p, coarse.phi_t, p, m_mu_s1=mp)
+        lab[a:b], alt[a:b], pl[a:b] = evaluate_panel(panel, inputs)
+    ctype = TYPES.index(panel)
+    vv = v_c[cols]
+    growth = label_growth(lab, ctype, vv, p)
+    alt_growth = np.where(alt >= 0, label_growth(alt, ctype, vv, p), np.int8(-1)).astype(np.int8)
+    return RefinedLevel(k, n, rows, cols, lab, alt, pl, growth, alt_growth)
+
+
+def _flag_sparse(lv: RefinedLevel, lookup: list, key0: np.ndarray, k: int):
+    """Evaluated pixels of level ``k`` and their neighbours wherever the two differ: (rows, cols) to refine."""
+    n, rows, cols, ids, key = lv.n, lv.rows, lv.cols, lv.ids, lv.key
+    flagged = []
+    for di, dj in _NEIGHBOURS:
+        nr = rows + di
+        nc = cols + dj
+        ok = (nr >= 0) & (nr < n) & (nc >= 0) & (nc < n)
+        src = np.flatnonzero(ok)
+        nk = _lookup(lookup, key0, k, nr[src], nc[src])
+        diff = src[nk != key[src]]
+        if diff.size:
+            flagged.append(ids[diff])
+            flagged.append(nr[diff].astype(np.int64) * n + nc[diff])
+    f = np.unique(np.concatenate(flagged)) if flagged else np.empty(0, dtype=np.int64)
+    return np.divmod(f, n)

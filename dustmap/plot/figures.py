@@ -17,7 +17,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..maps.grid import PANEL_GRID, PANEL_ORDER, PanelMap
+from ..maps.grid import PanelMap
+from ..maps.settings import PANEL_GRID, PANEL_ORDER
 from .panel import draw_panel
 from .style import (
     BOX_COLOUR,

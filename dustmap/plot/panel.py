@@ -25,7 +25,8 @@ from matplotlib.ticker import FixedLocator, LogFormatterMathtext, NullFormatter
 
 from ..maps.boxes import experiment_shapes
 from ..maps.geometry import panel_boundaries, region_labels
-from ..maps.grid import PanelMap, panel_description
+from ..maps.grid import PanelMap
+from ..maps.settings import panel_description
 from ..model.outcomes import GROWTH
 from .experiments import experiment_artists
 from .style import (
