@@ -1,4 +1,4 @@
-"""Regime maps (Fig. 11 of Güttler et al. 2010) as data: the settings, the raster and the panel grid.
+"""Regime maps (Fig. 11 of Güttler et al. 2010) as data: the raster of one panel, :func:`compute_panel`.
 
 A *panel map* is one collision type evaluated on a log-spaced grid of
 projectile mass (rows, the vertical axis of Fig. 11) and collision velocity

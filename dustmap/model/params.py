@@ -1,4 +1,4 @@
-"""Parameter sets: each parameter declared once, named sets, loading, validation and overrides.
+"""Parameter sets: the generated :class:`Params`, named sets, loading, validation and overrides.
 
 Every parameter of the model is declared once in
 :data:`dustmap.model.parameters.PARAMETERS` (name, kind, CGS unit, bounds,
