@@ -194,3 +194,66 @@ def test_units_must_be_dustmaps(tmp_path):
         load_params(f)
     f = _full_file_with(tmp_path, "a0", {"value": 7.5e-5, "unit": "cm"})
     assert load_params(f).a0 == 7.5e-5
+
+
+# ---------------------------------------------------------------------------
+# each parameter declared once; named sets; one load per process
+# ---------------------------------------------------------------------------
+def test_params_fields_are_the_declaration():
+    import dataclasses
+
+    from dustmap.model.parameters import PARAMETERS
+    from dustmap.model.params import Params
+
+    names = [f.name for f in dataclasses.fields(Params)]
+    assert names == [s.name for s in PARAMETERS] + ["source"]
+    for s in PARAMETERS:  # every parameter documented in the generated class docstring, with its unit
+        assert f"{s.name} : " in Params.__doc__ and s.doc in Params.__doc__
+
+
+def test_every_shipped_set_uses_the_declared_units():
+    from dustmap.model.params import available_params, params_path
+
+    assert "guettler2010" in available_params()
+    for name in available_params():
+        doc = yaml.safe_load(params_path(name).read_text())
+        for key, entry in doc["parameters"].items():
+            assert entry["unit"] == PARAM_SPECS[key].unit, (name, key)
+        assert load_params(name).source == str(params_path(name))
+
+
+def test_named_set_is_loaded_once_and_shared():
+    p = load_params()
+    assert load_params() is p
+    assert load_params("guettler2010") is p
+    q = load_params("guettler2010", {"epsilon": "0.2"})
+    assert q.epsilon == 0.2 and p.epsilon == 0.05  # overrides never touch the shared set
+    assert q == p.replace(epsilon=0.2)
+
+
+def test_unknown_set_name_and_path_forms(tmp_path, monkeypatch):
+    with pytest.raises(ParameterError, match="parameter file not found"):
+        load_params("no_such_set")  # not shipped: taken as a (missing) file
+    from dustmap.model.params import params_path
+
+    with pytest.raises(ParameterError, match=r"unknown parameter set 'nope' \(shipped: guettler2010"):
+        params_path("nope")
+    # a file named like a shipped set is reached with a path
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "guettler2010").write_text(default_params_path().read_text().replace("value: 0.05,", "value: 0.2,"))
+    assert load_params("guettler2010").epsilon == 0.05
+    assert load_params("./guettler2010").epsilon == 0.2
+
+
+def test_params_pickle_round_trip(params):
+    import pickle
+
+    q = pickle.loads(pickle.dumps(params))
+    assert q == params and type(q) is type(params)
+
+
+def test_params_is_immutable(params):
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        params.epsilon = 0.2
