@@ -89,16 +89,64 @@ def _as_dict(self) -> dict[str, Any]:
     return {k: getattr(self, k) for k in PARAM_SPECS}
 
 
+def _with_origin(params, name: str, overrides: Mapping[str, Any]):
+    """``params`` with its recorded origin: the set's name (or file) and the overrides on top of it."""
+    import dataclasses
+
+    return dataclasses.replace(params, name=name, overrides=tuple(sorted(overrides.items())))
+
+
 def _replace(self, **overrides: Any):
-    """Return a validated copy with ``overrides`` applied."""
-    return _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    """Return a validated copy with ``overrides`` applied (recorded in :meth:`identity`)."""
+    new = _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    return _with_origin(new, self.name, {**dict(self.overrides), **{k: getattr(new, k) for k in overrides}})
+
+
+def _digest(self) -> str:
+    """``"sha256:<hex>"`` of the effective values: two sets with equal values have equal digests.
+
+    Canonical JSON of :meth:`as_dict` (sorted keys, floats as their shortest
+    round-trip repr, tuples as lists); independent of the file, its comments,
+    units or the order of keys.
+    """
+    import hashlib
+    import json
+
+    text = json.dumps({k: list(v) if isinstance(v, tuple) else v for k, v in self.as_dict().items()}, sort_keys=True, allow_nan=False)
+    return "sha256:" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _identity(self) -> dict[str, Any]:
+    """What an output records about the set: ``{"name", "overrides", "digest"}`` (JSON-able).
+
+    ``name`` is the shipped set's name or the file's path as given;
+    ``overrides`` the values changed on top of it (``--set``, ``--rm``,
+    :meth:`replace`); ``digest`` identifies the effective values.
+    """
+    return {
+        "name": self.name,
+        "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in self.overrides},
+        "digest": self.digest(),
+    }
 
 
 Params = make_dataclass(
     "Params",
-    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS] + [("source", str, field(default="<defaults>", compare=False))],
+    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS]
+    + [
+        ("source", str, field(default="<defaults>", compare=False)),
+        ("name", str, field(default="<defaults>", compare=False)),
+        ("overrides", tuple, field(default=(), compare=False)),
+    ],
     frozen=True,
-    namespace={"kappa": property(_kappa), "as_dict": _as_dict, "replace": _replace, "__doc__": _params_doc()},
+    namespace={
+        "kappa": property(_kappa),
+        "as_dict": _as_dict,
+        "replace": _replace,
+        "digest": _digest,
+        "identity": _identity,
+        "__doc__": _params_doc(),
+    },
 )
 Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pickling looks the class up here
 
@@ -246,17 +294,17 @@ def _read_parameters(path: Path) -> dict[str, Any]:
     return pars
 
 
-def _load_file(path: Path):
+def _load_file(path: Path, name: str | None = None):
     raw = _read_parameters(path)
     _check_keys(raw, str(path))
     _check_units(raw, str(path))
-    return _build(raw, str(path))
+    return _with_origin(_build(raw, str(path)), str(path) if name is None else name, {})
 
 
 @functools.lru_cache(maxsize=None)
 def _load_named(name: str):
     """A shipped set, read and validated once per process (Params is immutable)."""
-    return _load_file(params_path(name))
+    return _load_file(params_path(name), name)
 
 
 def _is_set_name(source: str | Path) -> bool:
@@ -297,6 +345,7 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
     -------
     Params
         Shipped sets are read once per process and shared (Params is immutable).
+        ``params.identity()`` says where the values came from and their digest.
 
     Raises
     ------
@@ -315,7 +364,8 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
         ov = {k: _parse_override_value(k, v) for k, v in ov.items()}
         for k in ov:  # validate overrides with their own origin in the message
             _validate_one(k, ov[k], "--set")
-        params = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        new = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        params = _with_origin(new, params.name, {k: getattr(new, k) for k in ov})
     return params
 
 

@@ -206,7 +206,7 @@ def test_params_fields_are_the_declaration():
     from dustmap.model.params import Params
 
     names = [f.name for f in dataclasses.fields(Params)]
-    assert names == [s.name for s in PARAMETERS] + ["source"]
+    assert names == [s.name for s in PARAMETERS] + ["source", "name", "overrides"]
     for s in PARAMETERS:  # every parameter documented in the generated class docstring, with its unit
         assert f"{s.name} : " in Params.__doc__ and s.doc in Params.__doc__
 
@@ -257,3 +257,20 @@ def test_params_is_immutable(params):
 
     with pytest.raises(dataclasses.FrozenInstanceError):
         params.epsilon = 0.2
+
+
+def test_identity_names_the_set_its_overrides_and_a_digest_of_the_values(tmp_path):
+    p = load_params()
+    assert p.identity()["name"] == "guettler2010" and p.identity()["overrides"] == {}
+    assert p.digest().startswith("sha256:") and len(p.digest()) == 7 + 64
+    q = load_params(overrides={"epsilon": "0.2"}).replace(r_m=100)
+    assert q.identity()["overrides"] == {"epsilon": 0.2, "r_m": 100.0}
+    assert q.digest() != p.digest()
+    # the digest is of the values only: the same values by another route give the same digest
+    assert load_params(overrides={"epsilon": 0.05}).digest() == p.digest()
+    f = tmp_path / "copy.yaml"
+    f.write_text("# a comment\n" + default_params_path().read_text())
+    c = load_params(f)
+    assert c.identity()["name"] == str(f) and c.digest() == p.digest()
+    # a one-ulp change moves it
+    assert p.replace(epsilon=math.nextafter(0.05, 1)).digest() != p.digest()
