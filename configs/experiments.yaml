@@ -28,8 +28,8 @@
 # loader checks this).  Where the paragraph's number and citation disagree
 # (cP, pC) both experiments are kept; see the panel entries.
 #
-# Number syntax: PyYAML (YAML 1.1) reads "1e-4" as a string; this file writes
-# "1.0e-4" / "1000.0" so that every mass and velocity loads as a float.
+# Number syntax: dustmap reads YAML 1.2-style decimal numbers only
+# (dustmap/io/yamlfile.py); this file writes "1.0e-4" / "1000.0".
 schema: dustmap-experiments/1
 name: guettler2010-table1
 description: >-

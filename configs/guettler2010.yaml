@@ -4,8 +4,9 @@
 # in the paper it comes from.  Table 2 values first, then the fixed numbers the
 # text states.  Interpretations (choices) are explained in docs/model.md.
 #
-# Number syntax: YAML 1.1 (PyYAML) reads "1e-4" as a string; dustmap accepts
-# it as a number anyway, but this file writes "1.0e-4" to be unambiguous.
+# Number syntax: dustmap reads YAML 1.2-style decimal numbers only ("1e-4",
+# "1.0e-4", "010" = 10); YAML 1.1 forms such as octal, sexagesimal ("1:30"),
+# "1_000" or ".inf" stay text and are rejected (dustmap/io/yamlfile.py).
 schema: dustmap-params/1
 name: guettler2010
 description: Table 2 of Güttler et al. (2010) plus the fixed numbers of Sects. 2-5.

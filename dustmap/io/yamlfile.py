@@ -9,7 +9,18 @@ else of dustmap), so every layer may use it.
   ``CSafeLoader`` where PyYAML was built with it, else PyYAML's
   ``SafeLoader``), so no tag can construct a Python object, and a mapping key
   given twice is an error instead of silently keeping the last value.
-* :func:`parse_number` is the one definition of a number written as text.
+* Numbers are read one way everywhere (parameter files, ``--set``, the
+  experiment table, CSV cells): a plain scalar is a number only if it is a
+  decimal number in the YAML 1.2 sense (:data:`FLOAT_RE`: ``1``, ``-2.5``,
+  ``.5``, ``1e-4``; integers are decimal, ``010`` = 10); YAML 1.1's other forms (octal ``010`` = 8,
+  sexagesimal ``1:30`` = 90, ``1_000``, ``0x1F``, ``.inf``) and its
+  ``yes``/``no``/``on``/``off`` booleans and dates stay text, which the
+  validators then reject by name.  ``true``/``false`` are booleans.
+  :func:`parse_number` is the one definition of a number written as text.
+* Bounded input: a file larger than :data:`MAX_YAML_BYTES` is refused, and so
+  are anchors and aliases (``&a`` / ``*a``: no dustmap file needs them, and
+  nested aliases can expand a 6 KB file into gigabytes); error messages quote
+  at most :data:`MAX_QUOTE` characters of a value (:func:`short`).
 """
 
 from __future__ import annotations
@@ -18,30 +29,66 @@ import re
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FLOAT_RE", "parse_number", "safe_yaml_load", "yaml_error_text", "read_yaml_file"]
+__all__ = [
+    "FLOAT_RE",
+    "MAX_YAML_BYTES",
+    "MAX_QUOTE",
+    "parse_number",
+    "short",
+    "safe_yaml_load",
+    "yaml_error_text",
+    "read_yaml_file",
+]
 
 #: A decimal number as text: optional sign, digits with an optional decimal
-#: point, optional exponent ("1e-4", "-2.5", ".5", "3.").
-FLOAT_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+#: point, optional exponent ("1e-4", "-2.5", ".5", "3.").  ASCII digits only.
+FLOAT_RE = re.compile(r"^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$")
+#: Largest YAML file read (parameter sets and the experiment table are a few kB).
+MAX_YAML_BYTES = 1 << 20
+#: Characters of a value quoted in an error message.
+MAX_QUOTE = 60
 
 _LOADERS: dict[str, Any] = {}
 
 
 def parse_number(text: str) -> float | None:
-    """The float written in ``text`` (surrounding blanks ignored), or None if it is not a decimal number."""
+    """The float written in ``text`` (surrounding blanks ignored), or None if it is not a decimal number.
+
+    A decimal number too large for a float is ``inf`` (the validators then say
+    it must be finite).
+    """
     s = text.strip()
     return float(s) if FLOAT_RE.match(s) else None
 
 
-def _unique_key_loader():
-    """A SafeLoader (libyaml's CSafeLoader where available) that rejects duplicate keys."""
+def short(value: Any, limit: int = MAX_QUOTE) -> str:
+    """``repr(value)``, cut to ``limit`` characters with "..." (for one-line error messages)."""
+    text = repr(value)
+    if len(text) > limit:
+        return text[: limit - 3] + "..."
+    return text
+
+
+def _strict_loader():
+    """The safe loader with YAML 1.2 decimal numbers only, unique keys, and no anchors or aliases."""
     if "loader" in _LOADERS:
         return _LOADERS["loader"]
     import yaml
 
     base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
-    class UniqueKeySafeLoader(base):  # type: ignore[misc, valid-type]
+    class StrictSafeLoader(base):  # type: ignore[misc, valid-type]
+        yaml_implicit_resolvers: dict = {}
+
+        def compose_node(self, parent, index):
+            if self.check_event(yaml.AliasEvent):
+                event = self.peek_event()
+                raise yaml.composer.ComposerError(None, None, "YAML aliases are not allowed", event.start_mark)
+            node = super().compose_node(parent, index)
+            if getattr(node, "anchor", None):  # pragma: no cover - libyaml keeps no anchor on nodes
+                raise yaml.composer.ComposerError(None, None, "YAML anchors are not allowed", node.start_mark)
+            return node
+
         def construct_mapping(self, node, deep=False):
             seen = set()
             for key_node, _ in node.value:
@@ -52,27 +99,49 @@ def _unique_key_loader():
                     break
                 if dup:
                     raise yaml.constructor.ConstructorError(
-                        None, None, f"duplicate key {key!r}", key_node.start_mark
+                        None, None, f"duplicate key {short(key)}", key_node.start_mark
                     )
                 seen.add(key)
             return super().construct_mapping(node, deep=deep)
 
-    _LOADERS["loader"] = UniqueKeySafeLoader
-    return UniqueKeySafeLoader
+    for tag, pattern, first in (
+        ("tag:yaml.org,2002:bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+        ("tag:yaml.org,2002:int", r"^[-+]?[0-9]+$", "-+0123456789"),
+        ("tag:yaml.org,2002:float", FLOAT_RE.pattern, "-+0123456789."),
+        ("tag:yaml.org,2002:null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ):
+        StrictSafeLoader.add_implicit_resolver(tag, re.compile(pattern), list(first))
+    # decimal only: "010" is ten (SafeConstructor would read it as octal 8)
+    StrictSafeLoader.add_constructor("tag:yaml.org,2002:int", lambda loader, node: int(loader.construct_scalar(node), 10))
+    _LOADERS["loader"] = StrictSafeLoader
+    return StrictSafeLoader
+
+
+def _refuse_aliases(text: str) -> None:
+    """Raise before composing when the text uses anchors or aliases (the C composer would expand them)."""
+    import yaml
+
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    for event in yaml.parse(text, Loader=base):
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+            what = "aliases" if isinstance(event, yaml.AliasEvent) else "anchors"
+            raise yaml.composer.ComposerError(None, None, f"YAML {what} are not allowed", event.start_mark)
 
 
 def safe_yaml_load(text: str) -> Any:
-    """Parse YAML with the *safe* loader only, rejecting duplicate mapping keys.
+    """Parse YAML with the *safe* loader only: decimal numbers, unique keys, no anchors or aliases.
 
-    The loader is libyaml's C build of the same SafeLoader that
-    ``yaml.safe_load`` uses (identical accepted subset, ~8x faster, which
-    matters for CLI start-up), or PyYAML's SafeLoader without libyaml; a key
-    given twice raises a ``yaml.YAMLError`` (plain PyYAML keeps the last one
-    silently).
+    The loader is libyaml's C build of the SafeLoader (identical accepted
+    subset, ~8x faster, which matters for CLI start-up), or PyYAML's
+    SafeLoader without libyaml, with the implicit resolvers of this module
+    (numbers as :data:`FLOAT_RE`, booleans ``true``/``false``, ``null``);
+    problems raise ``yaml.YAMLError``.
     """
     import yaml
 
-    return yaml.load(text, Loader=_unique_key_loader())  # noqa: S506 - a SafeLoader subclass
+    if "&" in text or "*" in text:  # cheap pre-check; the event scan is exact
+        _refuse_aliases(text)
+    return yaml.load(text, Loader=_strict_loader())  # noqa: S506 - a SafeLoader subclass
 
 
 def yaml_error_text(exc) -> str:
@@ -98,7 +167,11 @@ def read_yaml_file(path: Path, what: str, error: type[Exception]) -> Any:
 
     where = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_YAML_BYTES + 1)
+        if len(data) > MAX_YAML_BYTES:
+            raise error(f"{where}: larger than {MAX_YAML_BYTES // 1024} KiB, not a {what}")
+        text = data.decode("utf-8-sig")
     except FileNotFoundError:
         raise error(f"{where}: {what} not found") from None
     except IsADirectoryError:

@@ -46,7 +46,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file
+from ..io.yamlfile import parse_number, read_yaml_file, short
 from ..model.outcomes import LABELS as OUTCOMES
 from .settings import PANEL_ORDER as PANELS
 
@@ -160,31 +160,34 @@ def _positive_float(value: Any, key: str, where: str) -> float:
     if isinstance(value, str) and parse_number(value) is not None:
         value = parse_number(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ExperimentsError(f"{where}: '{key}' must be a number, got {value!r}")
-    value = float(value)
+        raise ExperimentsError(f"{where}: '{key}' must be a number, got {short(value)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer too large for a float
+        value = math.inf
     if not math.isfinite(value) or value <= 0.0:
-        raise ExperimentsError(f"{where}: '{key}' must be a finite number > 0, got {value!r}")
+        raise ExperimentsError(f"{where}: '{key}' must be a finite number > 0, got {short(value)}")
     return value
 
 
 def _str_list(value: Any, key: str, allowed: tuple[str, ...], where: str, *, nonempty: bool) -> tuple[str, ...]:
     if not isinstance(value, list):
-        raise ExperimentsError(f"{where}: '{key}' must be a list, got {value!r}")
+        raise ExperimentsError(f"{where}: '{key}' must be a list, got {short(value)}")
     if nonempty and not value:
         raise ExperimentsError(f"{where}: '{key}' must not be empty")
     for item in value:
         if not isinstance(item, str) or item not in allowed:
             raise ExperimentsError(
-                f"{where}: '{key}' has unknown entry {item!r} (allowed: {' '.join(allowed)})"
+                f"{where}: '{key}' has unknown entry {short(item)} (allowed: {' '.join(allowed)})"
             )
     if len(set(value)) != len(value):
-        raise ExperimentsError(f"{where}: '{key}' lists an entry twice: {value!r}")
+        raise ExperimentsError(f"{where}: '{key}' lists an entry twice: {short(value)}")
     return tuple(value)
 
 
 def _parse_row(raw: Any, where: str) -> ExperimentRow:
     if not isinstance(raw, Mapping):
-        raise ExperimentsError(f"{where}: a row must be a mapping, got {raw!r}")
+        raise ExperimentsError(f"{where}: a row must be a mapping, got {short(raw)}")
     _check_keys(raw, _ROW_KEYS, (), where)
     vals = {k: _positive_float(raw[k], k, where) for k in ("m_min", "m_max", "v_min", "v_max")}
     for lo, hi in (("m_min", "m_max"), ("v_min", "v_max")):
@@ -203,7 +206,7 @@ def _parse_polygon(raw: Any, where: str) -> tuple[tuple[float, float], ...] | No
     cols = {}
     for k in _POLYGON_KEYS:
         if not isinstance(raw[k], list):
-            raise ExperimentsError(f"{where}: polygon '{k}' must be a list, got {raw[k]!r}")
+            raise ExperimentsError(f"{where}: polygon '{k}' must be a list, got {short(raw[k])}")
         cols[k] = [_positive_float(x, f"polygon {k}", where) for x in raw[k]]
     if len(cols["v"]) != len(cols["m"]):
         raise ExperimentsError(
@@ -217,13 +220,13 @@ def _parse_polygon(raw: Any, where: str) -> tuple[tuple[float, float], ...] | No
 def _parse_experiment(raw: Any, index: int, where: str) -> Experiment:
     label = f"{where}: experiment #{index + 1}"
     if not isinstance(raw, Mapping):
-        raise ExperimentsError(f"{label}: must be a mapping, got {raw!r}")
+        raise ExperimentsError(f"{label}: must be a mapping, got {short(raw)}")
     exp_id = raw.get("id")
     if isinstance(exp_id, int) and not isinstance(exp_id, bool):
         label = f"{where}: experiment {exp_id}"
     _check_keys(raw, _EXP_REQUIRED, _EXP_OPTIONAL, label)
     if isinstance(exp_id, bool) or not isinstance(exp_id, int) or exp_id < 1:
-        raise ExperimentsError(f"{label}: 'id' must be a positive integer, got {exp_id!r}")
+        raise ExperimentsError(f"{label}: 'id' must be a positive integer, got {short(exp_id)}")
     panels = _str_list(raw["panels"], "panels", PANELS, label, nonempty=False)
     rows_raw = raw["rows"]
     if not isinstance(rows_raw, list) or not rows_raw:
@@ -231,16 +234,16 @@ def _parse_experiment(raw: Any, index: int, where: str) -> Experiment:
     rows = tuple(_parse_row(r, f"{label}, row {j + 1}") for j, r in enumerate(rows_raw))
     micro = raw["microgravity"]
     if not isinstance(micro, bool):
-        raise ExperimentsError(f"{label}: 'microgravity' must be true or false, got {micro!r}")
+        raise ExperimentsError(f"{label}: 'microgravity' must be true or false, got {short(micro)}")
     reference = raw["reference"]
     if not isinstance(reference, str) or not reference.strip():
         raise ExperimentsError(f"{label}: 'reference' must be a non-empty string")
     line = raw["line"]
     if line not in LINE_STYLES:
-        raise ExperimentsError(f"{label}: 'line' must be one of {', '.join(LINE_STYLES)}; got {line!r}")
+        raise ExperimentsError(f"{label}: 'line' must be one of {', '.join(LINE_STYLES)}; got {short(line)}")
     note = raw.get("note")
     if note is not None and not isinstance(note, str):
-        raise ExperimentsError(f"{label}: 'note' must be a string, got {note!r}")
+        raise ExperimentsError(f"{label}: 'note' must be a string, got {short(note)}")
     polygon = _parse_polygon(raw.get("polygon"), label)
     return Experiment(
         id=exp_id,
@@ -373,7 +376,7 @@ def experiments_for_panel(panel: str, experiments: list[Experiment] | None = Non
         If ``panel`` is not a known panel name.
     """
     if panel not in PANELS:
-        raise ExperimentsError(f"unknown panel {panel!r} (allowed: {' '.join(PANELS)})")
+        raise ExperimentsError(f"unknown panel {short(panel)} (allowed: {' '.join(PANELS)})")
     if experiments is None:
         experiments = load_experiments()
     return [e for e in experiments if panel in e.panels]

@@ -31,7 +31,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load
+from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load, short, yaml_error_text
 from .parameters import PARAM_SPECS, PARAMETERS, POS, ParamSpec
 
 __all__ = [
@@ -157,18 +157,22 @@ Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pi
 def _check_keys(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
     unknown = sorted(set(mapping) - set(PARAM_SPECS))
     if unknown:
-        raise ParameterError(f"{where}: unknown parameter key '{unknown[0]}'")
+        raise ParameterError(f"{where}: unknown parameter key {short(unknown[0])}")
     return dict(mapping)
 
 
 def _coerce_float(key: str, value: Any, where: str) -> float:
+    """A number (int, float, or decimal text: :func:`dustmap.io.yamlfile.parse_number`), finite."""
     if isinstance(value, str):
         value = parse_number(value) if parse_number(value) is not None else value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {value!r}")
-    value = float(value)
+        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {short(value)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer too large for a float
+        value = math.inf
     if not math.isfinite(value):
-        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {short(value)}")
     return value
 
 
@@ -199,7 +203,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
         return v
     if spec.kind == "floats":
         if not isinstance(value, (list, tuple)):
-            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {value!r}")
+            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {short(value)}")
         vals = tuple(_coerce_float(key, x, where) for x in value)
         if len(vals) < 3:
             raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
@@ -207,7 +211,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
             _check_bounds(key, x, spec.bounds, where)
         return vals
     if not isinstance(value, str) or value not in spec.choices:
-        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {short(value)}")
     return value
 
 
@@ -233,7 +237,7 @@ def _check_units(raw: Mapping[str, Any], where: str) -> None:
             unit = PARAM_SPECS[key].unit
             if str(entry["unit"]).strip() != unit:
                 raise ParameterError(
-                    f"{where}: parameter '{key}' is given in {entry['unit']!r} but dustmap expects "
+                    f"{where}: parameter '{key}' is given in {short(entry['unit'])} but dustmap expects "
                     f"{unit!r} (CGS; convert the value)"
                 )
 
@@ -287,7 +291,7 @@ def _read_parameters(path: Path) -> dict[str, Any]:
     if extra:
         raise ParameterError(f"{where}: unknown top-level key '{extra[0]}'")
     if "schema" in doc and doc["schema"] != SCHEMA:
-        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {doc['schema']!r}")
+        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {short(doc['schema'])}")
     pars = doc.get("parameters")
     if not isinstance(pars, dict):
         raise ParameterError(f"{where}: 'parameters' must be a mapping")
@@ -318,8 +322,8 @@ def _parse_override_value(key: str, value: Any) -> Any:
 
         try:
             parsed = safe_yaml_load(value)
-        except yaml.YAMLError:
-            raise ParameterError(f"--set: cannot parse value for '{key}': {value!r}") from None
+        except yaml.YAMLError as exc:
+            raise ParameterError(f"--set: cannot parse value for '{key}': {short(value)}{yaml_error_text(exc)}") from None
         if parsed is None:
             raise ParameterError(f"--set: empty value for '{key}'")
         return parsed
@@ -374,10 +378,10 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
-            raise ParameterError(f"--set: expected KEY=VALUE, got {item!r}")
+            raise ParameterError(f"--set: expected KEY=VALUE, got {short(item)}")
         k, v = item.split("=", 1)
         k = k.strip()
         if k not in PARAM_SPECS:
-            raise ParameterError(f"--set: unknown parameter key '{k}'")
+            raise ParameterError(f"--set: unknown parameter key {short(k)}")
         out[k] = v.strip()
     return out
