@@ -11,6 +11,8 @@ parsing).  A command's module is imported only when that command runs, so
 from __future__ import annotations
 
 import importlib
+import signal
+import threading
 
 import click
 
@@ -30,6 +32,18 @@ class _LazyGroup(click.Group):
         "params": ("dustmap.cli.params", "params_cmd"),
     }
 
+    def invoke(self, ctx):
+        """Run the command; Ctrl-C exits 130 and SIGTERM 143, after every ``with`` block has cleaned up."""
+        with _terminate_as_exception():
+            try:
+                return super().invoke(ctx)
+            except KeyboardInterrupt:
+                click.echo("Interrupted", err=True)
+                ctx.exit(130)
+            except _Terminated:
+                click.echo("Terminated", err=True)
+                ctx.exit(143)
+
     def list_commands(self, ctx):
         return sorted(set(super().list_commands(ctx)) | set(self._lazy))
 
@@ -38,6 +52,29 @@ class _LazyGroup(click.Group):
             module, attr = self._lazy[cmd_name]
             self.add_command(getattr(importlib.import_module(module), attr), name=cmd_name)
         return super().get_command(ctx, cmd_name)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the process is, so that temporary files are removed on the way out."""
+
+
+class _terminate_as_exception:
+    """While active (main thread only), SIGTERM raises :class:`_Terminated` instead of killing the process."""
+
+    def __enter__(self):
+        self.old = None
+        if threading.current_thread() is threading.main_thread():
+            self.old = signal.signal(signal.SIGTERM, self._raise)
+        return self
+
+    @staticmethod
+    def _raise(signum, frame):
+        raise _Terminated()
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            signal.signal(signal.SIGTERM, self.old)
+        return False
 
 
 @click.group(cls=_LazyGroup, context_settings=CONTEXT)

@@ -28,6 +28,7 @@ __all__ = [
     "library_errors",
     "params_options",
     "resolve_params",
+    "effective_params",
     "parse_values",
     "is_number",
     "print_json",
@@ -131,6 +132,15 @@ def resolve_params(params_path, set_items):
         return load_params(params_path, parse_set_options(list(set_items)) or None)
     except ParameterError as exc:
         raise fail(exc) from None
+
+
+def effective_params(params_path, set_items, r_m):
+    """:func:`resolve_params` with ``--rm`` folded in, so an output's recorded parameter set
+    (:meth:`~dustmap.Params.identity`) is the one in force."""
+    params = resolve_params(params_path, set_items)
+    if r_m is not None and r_m != params.r_m:
+        params = params.replace(r_m=r_m)
+    return params
 
 
 # ---------------------------------------------------------------------------

@@ -33,6 +33,7 @@ from ..model.outcomes import DESCRIPTIONS, LABELS, equations
 __all__ = [
     "classification_record",
     "classification_records",
+    "outcome_entries",
     "outcome_record",
     "products_list",
 ]
@@ -45,13 +46,23 @@ def _f(x) -> float:
     return float(x)
 
 
-def _base_record(c, i: int) -> dict[str, Any]:
-    """Everything of collision ``i`` of a (1-D) Classification except the outcomes."""
+def _base_record(c, i: int, echo: bool = True) -> dict[str, Any]:
+    """Everything of collision ``i`` of a (1-D) Classification except the outcomes.
+
+    ``echo=False`` leaves out the collision itself (``v``, ``input``,
+    ``projectile``, ``target``; ``--no-echo``).
+    """
     first = bool(c.first_is_projectile[i])
     mp, mt = _f(c.mp[i]), _f(c.mt[i])
     phip, phit = _f(c.phip[i]), _f(c.phit[i])
     v = _f(c.v[i])
     m1, m2, phi1, phi2 = (mp, mt, phip, phit) if first else (mt, mp, phit, phip)
+    if not echo:
+        return {
+            "type": TYPES[int(c.ctype[i])],
+            "first_is_projectile": first,
+            "in_model_domain": bool(in_model_domain(mp, mt, v)),
+        }
     return {
         "type": TYPES[int(c.ctype[i])],
         "v": v,
@@ -63,11 +74,27 @@ def _base_record(c, i: int) -> dict[str, Any]:
     }
 
 
-def classification_record(c, i: int = 0) -> dict[str, Any]:
-    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products)."""
-    rec = _base_record(c, i)
-    rec["outcomes"] = [_entry(o, c, i) for o in c.outcomes(i)]
-    return rec
+def _with(meta: dict | None, row: int | None, rec: dict[str, Any]) -> dict[str, Any]:
+    """The record with the output's meta keys (schema, dustmap, params) and the row number first."""
+    head = dict(meta) if meta else {}
+    if row is not None:
+        head["row"] = row
+    return {**head, **rec} if head else rec
+
+
+def outcome_entries(c, i: int) -> list[dict[str, Any]]:
+    """The ``outcomes`` list of collision ``i``: :meth:`~dustmap.Classification.outcomes` with descriptions."""
+    return [_entry(o, c, i) for o in c.outcomes(i)]
+
+
+def classification_record(c, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True) -> dict[str, Any]:
+    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products).
+
+    ``meta`` (:func:`dustmap.io.meta.meta`) and ``row`` lead the record when given.
+    """
+    rec = _base_record(c, i, echo)
+    rec["outcomes"] = outcome_entries(c, i)
+    return _with(meta, row, rec)
 
 
 def _entry(o: dict, c, i: int) -> dict[str, Any]:
@@ -81,13 +108,10 @@ def _entry(o: dict, c, i: int) -> dict[str, Any]:
     return e
 
 
-def classification_records(c, start_row: int | None = None) -> Iterable[dict[str, Any]]:
+def classification_records(c, start_row: int | None = None, meta: dict | None = None, echo: bool = True) -> Iterable[dict[str, Any]]:
     """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key."""
     for i in range(len(c)):
-        rec = classification_record(c, i)
-        if start_row is not None:
-            rec = {"row": start_row + i, **rec}
-        yield rec
+        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo)
 
 
 def products_list(prod, i: int, label: str, variant: str | None, breakup_is_target: bool) -> list[dict[str, Any]]:
@@ -122,10 +146,10 @@ def products_list(prod, i: int, label: str, variant: str | None, breakup_is_targ
     return out
 
 
-def outcome_record(o, params, i: int = 0) -> dict[str, Any]:
-    """JSON-able dict of collision ``i`` of a :class:`~dustmap.Outcome`, with products and equations."""
+def outcome_record(o, params, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True) -> dict[str, Any]:
+    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Outcome`, with products and equations."""
     c = o.classification
-    rec = _base_record(c, i)
+    rec = _base_record(c, i, echo)
     primary_label = LABELS[int(c.label[i])]
     brk_target = bool(c.breakup_is_target[i])
     outs = []
@@ -148,4 +172,4 @@ def outcome_record(o, params, i: int = 0) -> dict[str, Any]:
             }
         )
     rec["outcomes"] = outs
-    return rec
+    return _with(meta, row, rec)

@@ -1,8 +1,17 @@
 """Batch output: CSV, JSON (one array), JSON lines or .npz, one row/object per input row, in input order.
 
-The output columns (CSV header, .npz array names) are :data:`COLUMNS`.  Files
-are written through :class:`dustmap.io.atomic.AtomicOutput`: complete or
-absent.  Serialization to CSV/npz works on whole columns.
+The columns are :mod:`dustmap.io.columns`; every output says what it is
+(:mod:`dustmap.io.meta`: schema, dustmap version, parameter set).  Files are
+written through :class:`dustmap.io.atomic.AtomicOutput`: complete or absent.
+
+* CSV: a ``# dustmap {...}`` meta line, the header, one row per collision.
+* JSON / JSON lines: the records of :mod:`dustmap.io.records` (classify rows
+  are formatted column-wise by :mod:`dustmap.io.jsonlines`).
+* ``.npz``: float64 and bool columns, int8 codes with a ``<name>_legend``
+  member each (``names = d["label_legend"][d["label"]]``), and a ``meta``
+  member.  Streamed into the archive in one pass (:class:`~dustmap.io.npzstream.NpzStream`)
+  when the number of rows is known beforehand (``.npz`` input, a CSV file);
+  from stdin the columns are spooled beside the output first.
 """
 
 from __future__ import annotations
@@ -11,84 +20,57 @@ import json
 import os
 import sys
 import tempfile
-import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 
-from ..model.collision_types import TYPES
-from ..model.outcomes import GROWTH, LABELS
 from .atomic import AtomicOutput
-from .batch import REQUIRED, BatchInputError, Chunk
+from .batch import BatchInputError, Chunk
+from .columns import CLASSIFY_COLUMNS, INPUT_COLUMNS, OUTCOME_COLUMNS, LEGENDS, classify_columns, outcome_columns
+from .meta import CSV_META_PREFIX, meta, meta_json
+from .npzstream import NpzStream
+from .textfmt import bool_texts, code_texts, float_texts
 
-__all__ = [
-    "COLUMNS",
-    "chunk_columns",
-    "output_format",
-    "open_writer",
-    "CsvWriter",
-    "JsonWriter",
-    "NpzWriter",
-]
-
-#: Output columns (CSV header, .npz array names), in order.
-COLUMNS: tuple[str, ...] = REQUIRED + (
-    "type",
-    "label",
-    "probability",
-    "alt_label",
-    "alt_probability",
-    "growth",
-    "alt_growth",
-    "p_breakup",
-    "first_is_projectile",
-)
-
-_FLOAT_COLS = REQUIRED + ("probability", "alt_probability", "p_breakup")
-_NPZ_DTYPES = {
-    **{k: np.dtype("f8") for k in _FLOAT_COLS},
-    "type": np.dtype("U2"),
-    "label": np.dtype("U2"),
-    "alt_label": np.dtype("U2"),
-    "growth": np.dtype("U6"),
-    "alt_growth": np.dtype("U6"),
-    "first_is_projectile": np.dtype("?"),
-}
+__all__ = ["BatchSpec", "output_format", "open_writer", "CsvWriter", "JsonWriter", "NpzWriter"]
 
 
-def chunk_columns(chunk: Chunk, c) -> dict[str, np.ndarray]:
-    """The output columns (:data:`COLUMNS`) of a classified chunk, as arrays."""
-    labels = np.asarray(LABELS)
-    growth = np.asarray(GROWTH)
-    lab, alt = np.asarray(c.label), np.asarray(c.alt_label)
-    g, ag = np.asarray(c.growth), np.asarray(c.alt_growth)
-    p = np.asarray(c.p_label, dtype=float)
-    # Same order as the JSON outcome list: the more probable outcome first,
-    # outcomes of probability 0 left out.
-    swap = (alt >= 0) & (1.0 - p > p)
-    lab, alt = np.where(swap, alt, lab), np.where(swap, lab, alt)
-    g, ag = np.where(swap, ag, g), np.where(swap, g, ag)
-    p = np.where(swap, 1.0 - p, p)
-    has_alt = (alt >= 0) & (p < 1.0)
-    b1 = LABELS.index("B1")
-    p_b1 = np.where(lab == b1, p, 0.0) + np.where(has_alt & (alt == b1), 1.0 - p, 0.0)
-    return {
-        "m1": chunk.m1,
-        "m2": chunk.m2,
-        "v": chunk.v,
-        "phi1": chunk.phi1,
-        "phi2": chunk.phi2,
-        "type": np.asarray(TYPES)[c.ctype],
-        "label": labels[lab],
-        "probability": p,
-        "alt_label": np.where(has_alt, labels[alt], ""),
-        "alt_probability": np.where(has_alt, 1.0 - p, 0.0),
-        "growth": growth[g],
-        "alt_growth": np.where(has_alt, growth[ag], ""),
-        "p_breakup": p_b1 * c.p_frag,
-        "first_is_projectile": np.asarray(c.first_is_projectile, dtype=bool),
-    }
+@dataclass(frozen=True)
+class BatchSpec:
+    """What a batch command writes: ``kind`` ("classify" or "outcome"), the parameter set, the input echo."""
+
+    kind: str
+    params: object
+    echo: bool = True
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The output columns, in order."""
+        cols = CLASSIFY_COLUMNS if self.kind == "classify" else OUTCOME_COLUMNS
+        return (INPUT_COLUMNS if self.echo else ()) + cols
+
+    def meta(self, table: bool) -> dict:
+        return meta(f"{self.kind}-table" if table else self.kind, self.params)
+
+    def columns(self, chunk: Chunk, result):
+        if self.kind == "classify":
+            return classify_columns(chunk, result, self.echo)
+        return outcome_columns(chunk, result, self.echo)
+
+    def json_lines(self, chunk: Chunk, result) -> list[str]:
+        """The JSON text of each row's record (with the meta keys and the row number)."""
+        if self.kind == "classify":
+            from .jsonlines import classification_lines
+
+            return classification_lines(result, chunk.start, meta_json(self.kind, self.params), self.echo)
+        from .records import outcome_record
+
+        m = self.meta(table=False)
+        return [
+            json.dumps(outcome_record(result, self.params, i, m, chunk.start + i, self.echo), allow_nan=False)
+            for i in range(len(chunk))
+        ]
 
 
 _SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".jsonl": "jsonl", ".ndjson": "jsonl", ".npz": "npz"}
@@ -117,7 +99,7 @@ def output_format(output: str | None, fmt: str | None, jsonl: bool) -> str:
 
 
 class _Writer:
-    def write(self, chunk: Chunk, c) -> None:  # pragma: no cover - abstract
+    def write(self, chunk: Chunk, result) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
     def close(self) -> None:
@@ -127,32 +109,34 @@ class _Writer:
         """Release what the writer holds after a failure (nothing to flush)."""
 
 
-def _text_col(a: np.ndarray) -> list[str]:
-    if a.dtype.kind == "f":
-        return list(map(repr, a.tolist()))
-    if a.dtype.kind == "b":
-        return ["true" if x else "false" for x in a.tolist()]
-    return a.tolist()
+def _texts(col) -> list[str]:
+    if col.legend is not None:
+        return code_texts(col.values, col.legend)
+    if col.values.dtype.kind == "b":
+        return bool_texts(col.values)
+    return float_texts(col.values)
 
 
 class CsvWriter(_Writer):
-    """CSV with the header :data:`COLUMNS`; the header is written with the first
-    rows (or at close), so a batch failing in its first chunk prints nothing."""
+    """CSV: the meta line, the header, the rows; written with the first rows (or at close),
+    so a batch failing in its first chunk prints nothing."""
 
-    def __init__(self, fh: IO[str]):
+    def __init__(self, fh: IO[str], spec: BatchSpec):
         self.fh = fh
+        self.spec = spec
         self._header = False
 
     def _write_header(self):
         if not self._header:
-            self.fh.write(",".join(COLUMNS) + "\n")
+            self.fh.write(CSV_META_PREFIX + json.dumps(self.spec.meta(table=True), allow_nan=False) + "\n")
+            self.fh.write(",".join(self.spec.names) + "\n")
             self._header = True
 
-    def write(self, chunk, c):
-        cols = chunk_columns(chunk, c)
-        text = [_text_col(cols[k]) for k in COLUMNS]
+    def write(self, chunk, result):
+        text = [_texts(col) for col in self.spec.columns(chunk, result)]
         self._write_header()
-        self.fh.write("".join(",".join(r) + "\n" for r in zip(*text)))
+        if text and text[0]:
+            self.fh.write("\n".join(map(",".join, zip(*text))) + "\n")
 
     def close(self):
         self._write_header()
@@ -161,65 +145,110 @@ class CsvWriter(_Writer):
 class JsonWriter(_Writer):
     """A JSON array (``lines=False``) or JSON lines of per-collision records."""
 
-    def __init__(self, fh: IO[str], lines: bool = False):
+    def __init__(self, fh: IO[str], spec: BatchSpec, lines: bool = False):
         self.fh = fh
+        self.spec = spec
         self.lines = lines
         self.n = 0
 
-    def write(self, chunk, c):
-        from .records import classification_records
-
-        parts = []
-        for rec in classification_records(c, start_row=chunk.start):
-            s = json.dumps(rec, allow_nan=False)
-            if self.lines:
-                parts.append(s + "\n")
-            else:
-                parts.append(("[\n" if self.n == 0 else ",\n") + s)
-            self.n += 1
-        self.fh.write("".join(parts))
+    def write(self, chunk, result):
+        rows = self.spec.json_lines(chunk, result)
+        if not rows:
+            return
+        if self.lines:
+            self.fh.write("\n".join(rows) + "\n")
+        else:
+            self.fh.write(("[\n" if self.n == 0 else ",\n") + ",\n".join(rows))
+        self.n += len(rows)
 
     def close(self):
         if not self.lines:
             self.fh.write("[]\n" if self.n == 0 else "\n]\n")
 
 
+_BOOL_COLUMNS = ("first_is_projectile", "in_model_domain")
+
+
+def _npz_dtype(name: str) -> np.dtype:
+    """Archive dtype of a column: int8 codes (legend columns), bool, or float64."""
+    if name in LEGENDS:
+        return np.dtype("i1")
+    return np.dtype("?") if name in _BOOL_COLUMNS else np.dtype("f8")
+
+
+def _npz_extra(spec: BatchSpec) -> dict:
+    extra = {f"{name}_legend": np.array(legend) for name, legend in LEGENDS.items()}
+    extra["meta"] = np.array(json.dumps(spec.meta(table=True), allow_nan=False))
+    return extra
+
+
 class NpzWriter(_Writer):
-    """Write columns to raw temporary files, then assemble an uncompressed .npz."""
+    """The ``.npz`` output: streamed (:class:`NpzStream`) when ``capacity`` is known, else spooled in ``spool_dir``."""
 
-    def __init__(self, fh):
-        self.fh = fh  # binary file object
-        self.tmp = tempfile.TemporaryDirectory(prefix="dustmap-npz-")
-        self.files = {k: open(os.path.join(self.tmp.name, k), "wb") for k in COLUMNS}
-        self.n = 0
+    def __init__(self, fh, spec: BatchSpec, capacity: int | None, spool_dir: str | None = None):
+        self.fh = fh  # binary, seekable
+        self.spec = spec
+        self.capacity = capacity
+        self.spool_dir = spool_dir
+        self.stream = None
+        self.spool = None
 
-    def write(self, chunk, c):
-        cols = chunk_columns(chunk, c)
-        for k in COLUMNS:
-            self.files[k].write(np.ascontiguousarray(cols[k], dtype=_NPZ_DTYPES[k]).tobytes())
-        self.n += len(chunk)
+    def _layout(self):
+        return [(name, _npz_dtype(name)) for name in self.spec.names]
+
+    def write(self, chunk, result):
+        if self.stream is None and self.spool is None:
+            if self.capacity is not None:
+                self.stream = NpzStream(self.fh, self._layout(), self.capacity)
+            else:
+                self.spool = _Spool(self._layout(), self.spool_dir)
+        target = self.stream if self.stream is not None else self.spool
+        target.append({c.name: c.values for c in self.spec.columns(chunk, result)})
 
     def close(self):
-        try:
-            with zipfile.ZipFile(self.fh, "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
-                for k in COLUMNS:
-                    self.files[k].close()
-                    with zf.open(k + ".npy", "w", force_zip64=True) as out:
-                        header = {"descr": np.lib.format.dtype_to_descr(_NPZ_DTYPES[k]), "fortran_order": False, "shape": (self.n,)}
-                        np.lib.format.write_array_header_1_0(out, header)
-                        with open(os.path.join(self.tmp.name, k), "rb") as src:
-                            while True:
-                                buf = src.read(1 << 22)
-                                if not buf:
-                                    break
-                                out.write(buf)
-        finally:
-            self.abort()
+        if self.stream is None and self.spool is None:  # no rows: an empty table of the right columns
+            self.stream = NpzStream(self.fh, self._layout(), 0)
+        if self.spool is not None:
+            self.stream = NpzStream(self.fh, self.spool.layout, self.spool.n)
+            self.spool.replay(self.stream)
+        self.stream.close(_npz_extra(self.spec))
+        self.abort()
 
     def abort(self):
+        if self.spool is not None:
+            self.spool.cleanup()
+
+
+class _Spool:
+    """Columns in raw temporary files (a hidden folder beside the output), for input of unknown length."""
+
+    def __init__(self, layout, where: str | None):
+        self.layout = layout
+        self.dir = tempfile.TemporaryDirectory(prefix=".dustmap-spool-", dir=where)
+        self.files = {name: open(os.path.join(self.dir.name, name), "wb") for name, _ in layout}
+        self.dtypes = dict(layout)
+        self.n = 0
+
+    def append(self, arrays) -> None:
+        for name, a in arrays.items():
+            self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]).tobytes())
+        self.n += len(next(iter(arrays.values())))
+
+    def replay(self, stream: NpzStream, rows: int = 1 << 20) -> None:
         for f in self.files.values():
             f.close()
-        self.tmp.cleanup()
+        handles = {name: open(os.path.join(self.dir.name, name), "rb") for name, _ in self.layout}
+        try:
+            for _ in range(0, self.n, rows):
+                stream.append({name: np.frombuffer(h.read(rows * self.dtypes[name].itemsize), self.dtypes[name]) for name, h in handles.items()})
+        finally:
+            for h in handles.values():
+                h.close()
+
+    def cleanup(self) -> None:
+        for f in self.files.values():
+            f.close()
+        self.dir.cleanup()
 
 
 class open_writer:
@@ -228,11 +257,15 @@ class open_writer:
     Files go through :class:`~dustmap.io.atomic.AtomicOutput`: the output
     appears (renamed from a temporary file beside it) only when every row was
     written and the writer closed without error; otherwise nothing is left.
+    ``capacity``: an upper bound of the number of rows, if known (lets the
+    .npz writer stream).
     """
 
-    def __init__(self, fmt: str, output: str | None, stdout: IO[str] | None = None):
+    def __init__(self, fmt: str, output: str | None, spec: BatchSpec, capacity: int | None = None, stdout: IO[str] | None = None):
         self.fmt = fmt
         self.output = None if output in (None, "-") else output
+        self.spec = spec
+        self.capacity = capacity
         self.stdout = stdout if stdout is not None else sys.stdout
         self._atomic: AtomicOutput | None = None
 
@@ -247,23 +280,24 @@ class open_writer:
                 raise BatchInputError(f"{self.output}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
             fh = self._atomic.file
         if self.fmt == "csv":
-            self.writer = CsvWriter(fh)
+            self.writer = CsvWriter(fh, self.spec)
         elif self.fmt in ("json", "jsonl"):
-            self.writer = JsonWriter(fh, lines=self.fmt == "jsonl")
+            self.writer = JsonWriter(fh, self.spec, lines=self.fmt == "jsonl")
         else:
-            self.writer = NpzWriter(fh)
+            self.writer = NpzWriter(fh, self.spec, self.capacity, str(self._atomic.target.parent))
         return self.writer
 
     def __exit__(self, exc_type, exc, tb):
         try:
             if exc_type is None:
                 self.writer.close()
-            else:
-                self.writer.abort()
-        except BaseException:
+        except BaseException:  # a failed close (full disk, interrupt): nothing is kept
+            self.writer.abort()
             if self._atomic is not None:
                 self._atomic.discard()
             raise
+        if exc_type is not None:
+            self.writer.abort()
         if self._atomic is not None:
             self._atomic.__exit__(exc_type, exc, tb)
         else:

@@ -19,7 +19,10 @@ from numpy.testing import assert_allclose
 
 import dustmap
 from dustmap import GROWTH, LABELS, TYPES, classify, load_params
-from dustmap.io import batch as batchio, writers
+from dustmap.io import batch as batchio
+from dustmap.io.columns import CLASSIFY_COLUMNS, INPUT_COLUMNS, LEGENDS
+
+COLUMNS = INPUT_COLUMNS + CLASSIFY_COLUMNS
 from dustmap.cli import main
 from dustmap.model.params import default_params_path
 
@@ -281,9 +284,9 @@ def test_outcome_table(runner):
 # ---------------------------------------------------------------------------
 def test_classify_csv_single(runner):
     r = ok(run(runner, "classify", 1e-3, 1, 200, 0.15, 0.64, "--format", "csv"))
-    lines = r.stdout.splitlines()
-    assert lines[0].split(",") == list(writers.COLUMNS)
-    row = dict(zip(writers.COLUMNS, lines[1].split(",")))
+    lines = r.stdout.splitlines()[1:]
+    assert lines[0].split(",") == list(COLUMNS)
+    row = dict(zip(COLUMNS, lines[1].split(",")))
     assert row["type"] == "pC" and row["label"] == "S4" and float(row["probability"]) == 1.0
     assert len(lines) == 2
 
@@ -333,7 +336,11 @@ def test_params_file(runner, tmp_path):
     case = _s2_b1_boundary_case()
     text = default_params_path().read_text(encoding="utf-8")
     same = json_out(run(runner, "classify", *case, "--format", "json", "--params", default_params_path()))
-    assert same == json_out(run(runner, "classify", *case, "--format", "json"))
+    default = json_out(run(runner, "classify", *case, "--format", "json"))
+    # the same values from the file: the same record, the file named instead of the set, the same digest
+    assert same["params"]["name"] == str(default_params_path()) and default["params"]["name"] == "guettler2010"
+    assert same["params"]["digest"] == default["params"]["digest"]
+    assert {k: v for k, v in same.items() if k != "params"} == {k: v for k, v in default.items() if k != "params"}
     changed = tmp_path / "eps.yaml"
     changed.write_text(text.replace("epsilon: {value: 0.05", "epsilon: {value: 0.2"), encoding="utf-8")
     r = json_out(run(runner, "classify", *case, "--format", "json", "--params", changed))
@@ -343,6 +350,7 @@ def test_params_file(runner, tmp_path):
     # --set applies on top of --params
     r = json_out(run(runner, "classify", *case, "--format", "json", "--params", changed, "--set", "epsilon=0.05"))
     assert r["outcomes"][0]["label"] == "S2"
+    assert r["params"] == {"name": str(changed), "overrides": {"epsilon": 0.05}, "digest": default["params"]["digest"]}
 
 
 @pytest.mark.parametrize("cmd", ["classify", "outcome"])
@@ -505,16 +513,28 @@ def expected_columns(arrays):
     }
 
 
+def read_npz_output(path):
+    """The arrays of an .npz output, code columns decoded through their legends (the documented one line)."""
+    with np.load(path, allow_pickle=False) as d:
+        got = {k: d[k] for k in d.files}
+    for k in LEGENDS:
+        got[k] = got[f"{k}_legend"][got[k]]
+    return got
+
+
 def read_csv_output(text):
     lines = text.splitlines()
-    assert lines[0].split(",") == list(writers.COLUMNS)
+    assert lines[0].startswith('# dustmap {"schema": "dustmap-classify-table/1", "dustmap": ')
+    json.loads(lines[0][len("# dustmap "):])
+    lines = lines[1:]
+    assert lines[0].split(",") == list(COLUMNS)
     rows = [l.split(",") for l in lines[1:]]
-    cols = {k: [r[i] for r in rows] for i, k in enumerate(writers.COLUMNS)}
+    cols = {k: [r[i] for r in rows] for i, k in enumerate(COLUMNS)}
     out = {}
     for k, v in cols.items():
         if k in ("type", "label", "alt_label", "growth", "alt_growth"):
             out[k] = np.array(v, dtype=str)
-        elif k == "first_is_projectile":
+        elif k in ("first_is_projectile", "in_model_domain"):
             out[k] = np.array([x == "true" for x in v])
         else:
             out[k] = np.array(v, dtype=float)
@@ -590,8 +610,10 @@ def test_batch_output_files(runner, tmp_path):
     jl = [json.loads(l) for l in (tmp_path / "out.jsonl").read_text().splitlines()]
     assert jl == recs
     with np.load(tmp_path / "out.npz", allow_pickle=False) as d:
-        assert list(d.files) == list(writers.COLUMNS)
-        got = {k: d[k] for k in d.files}
+        assert list(d.files) == list(COLUMNS) + [f"{k}_legend" for k in LEGENDS] + ["meta"]
+        assert d["type"].dtype == np.int8 and d["first_is_projectile"].dtype == bool
+        assert json.loads(d["meta"].item())["schema"] == "dustmap-classify-table/1"
+    got = read_npz_output(tmp_path / "out.npz")
     assert_columns_match(got, arrays)
     assert got["m1"].dtype == np.float64 and got["type"].dtype.kind == "U"
     # -o short form, and the format option agreeing with the suffix
@@ -641,7 +663,8 @@ def test_batch_empty_lines_skipped_not_counted(runner, tmp_path):
 def test_batch_header_only(runner, tmp_path):
     src = tmp_path / "in.csv"
     src.write_text("m1,m2,v,phi1,phi2\n", encoding="utf-8")
-    assert ok(run(runner, "classify", "--input", src)).stdout == ",".join(writers.COLUMNS) + "\n"
+    out = ok(run(runner, "classify", "--input", src)).stdout.splitlines()
+    assert len(out) == 2 and out[0].startswith("# dustmap {") and out[1] == ",".join(COLUMNS)
     assert json_out(run(runner, "classify", "--input", src, "--format", "json")) == []
 
 
@@ -668,18 +691,19 @@ def test_batch_250k_rows_in_chunks(runner, tmp_path, monkeypatch):
     src = tmp_path / "big.csv"
     write_csv(src, arrays)
     calls = []
-    real = batchio.classify
+    import dustmap.model.classify as mc
+
+    real = mc.classify
 
     def spy(*a, **kw):
         calls.append(np.size(a[0]))
         return real(*a, **kw)
 
-    monkeypatch.setattr(batchio, "classify", spy)
+    monkeypatch.setattr(mc, "classify", spy)
     out = tmp_path / "big.npz"
     ok(run(runner, "classify", "--input", src, "--output", out, "--chunk-size", chunk))
     assert calls == [chunk, chunk, chunk, n - 3 * chunk]
-    with np.load(out, allow_pickle=False) as d:
-        got = {k: d[k] for k in d.files}
+    got = read_npz_output(out)
     assert got["m1"].size == n
     assert_columns_match(got, arrays)
     # the same through .npz input and the default chunk size
@@ -689,13 +713,13 @@ def test_batch_250k_rows_in_chunks(runner, tmp_path, monkeypatch):
     out2 = tmp_path / "big2.npz"
     ok(run(runner, "classify", "--input", src2, "--output", out2, "--quiet"))
     assert len(calls) == math.ceil(n / batchio.DEFAULT_CHUNK)
-    with np.load(out2, allow_pickle=False) as d:
-        for k in writers.COLUMNS:
-            np.testing.assert_array_equal(d[k], got[k], err_msg=k)
+    got2 = read_npz_output(out2)
+    for k in COLUMNS:
+        np.testing.assert_array_equal(got2[k], got[k], err_msg=k)
 
 
 def test_progress_bar_on_terminal(runner, tmp_path, monkeypatch):
-    import dustmap.cli.classify as cli
+    import dustmap.cli.batch as cli
 
     arrays = random_batch(3000, seed=7)
     src = tmp_path / "in.npz"
@@ -730,7 +754,10 @@ GOOD_ROW = "1e-3,1,200,0.15,0.64\n"
         (HEADER + GOOD_ROW + "1e-3,,200,0.15,0.64\n", ["row 2 (line 3)", "column 'm2': empty value"]),
         (HEADER + GOOD_ROW + "1e-3,1,200,0.15\n", ["row 2 (line 3)", "expected 5 fields", "got 4"]),
         (HEADER + GOOD_ROW + "1e-3,1,200,0.15,0.64,9\n", ["row 2 (line 3)", "expected 5 fields", "got 6"]),
-        (HEADER + GOOD_ROW + "1e-3,1,nan,0.15,0.64\n", ["row 2", "v must be finite, got nan"]),
+        (HEADER + GOOD_ROW + "1e-3,1,nan,0.15,0.64\n", ["row 2 (line 3)", "column 'v': 'nan' is not a number"]),
+            (HEADER + GOOD_ROW + "1e-3,1,inf,0.15,0.64\n", ["row 2 (line 3)", "column 'v': 'inf' is not a number"]),
+            (HEADER + GOOD_ROW + "1e-3,1_000,1,0.15,0.64\n", ["row 2 (line 3)", "column 'm2': '1_000' is not a number"]),
+            (HEADER + GOOD_ROW + "1e-3,1,1e999,0.15,0.64\n", ["row 2", "v must be finite, got inf"]),
         (HEADER + GOOD_ROW + "1e-3,1,0,0.15,0.64\n", ["row 2", "v must be > 0"]),
         (HEADER + GOOD_ROW + "0,1,1,0.15,0.64\n", ["row 2", "m1 must be > 0"]),
         (HEADER + GOOD_ROW * 3 + "1e-3,1,1,0.15,1.2\n", ["row 4", "phi2 must lie in (0, 1]"]),

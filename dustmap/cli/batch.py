@@ -1,0 +1,125 @@
+"""Batch files for ``dustmap classify`` and ``dustmap outcome``: read in chunks, evaluate, write, with a progress bar.
+
+Shared by both commands: the options (``--input``, ``-o/--output``,
+``--chunk-size``, ``--no-echo``, ``-q``), the check that the output is not the
+input, and the run itself (:func:`run_batch`).  The output is complete or
+absent (:class:`dustmap.io.atomic.AtomicOutput`), on errors and interrupts alike.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import click
+
+from .common import OneLineUsageError, fail, library_errors, silence_stdout, stderr_isatty
+
+__all__ = ["batch_options", "check_batch_options", "run_batch"]
+
+
+def batch_options(f):
+    """``--input``, ``--output``, ``--chunk-size``, ``--no-echo`` and ``--quiet``."""
+    f = click.option("-q", "--quiet", is_flag=True, help="No progress bar (it is shown on a terminal for multi-chunk runs only).")(f)
+    f = click.option(
+        "--no-echo",
+        "no_echo",
+        is_flag=True,
+        help="Leave out the echoed input (CSV/npz: the columns m1..phi2; JSON: v, input, projectile, target); rows keep their row numbers.",
+    )(f)
+    f = click.option(
+        "--chunk-size", type=click.IntRange(min=1), default=None, metavar="N",
+        help="Rows per chunk (memory bound).  [default: 100000]",
+    )(f)
+    f = click.option(
+        "-o", "--output", type=click.Path(dir_okay=False, allow_dash=True), default=None, metavar="FILE",
+        help="Write the batch result to FILE; the suffix (.csv, .json, .jsonl, .npz) names the format.  [default: stdout]",
+    )(f)
+    f = click.option(
+        "--input", "input_path", type=click.Path(dir_okay=False, allow_dash=True), default=None, metavar="FILE",
+        help="A batch: CSV with columns m1,m2,v,phi1,phi2 (- for stdin) or .npz with those arrays.",
+    )(f)
+    return f
+
+
+def check_batch_options(input_path, output, chunk_size, no_echo) -> None:
+    """Options that need ``--input`` without it are usage errors."""
+    if input_path is None:
+        for given, name in ((output, "--output"), (chunk_size, "--chunk-size"), (no_echo or None, "--no-echo")):
+            if given is not None:
+                raise OneLineUsageError(f"{name} needs --input FILE (a batch)")
+
+
+def _same_file(input_path: str, output: str | None) -> bool:
+    if output in (None, "-") or input_path == "-":
+        return False
+    try:
+        return os.path.samefile(input_path, output)
+    except OSError:
+        return False
+
+
+class _Progress:
+    """A rich progress bar on stderr, started only once a run needs a second chunk."""
+
+    def __init__(self, reader, enabled: bool, verb: str):
+        self.reader = reader
+        self.enabled = enabled
+        self.verb = verb
+        self.bar = None
+        self.rows = 0
+
+    def update(self, n_rows: int, last_chunk_full: bool) -> None:
+        self.rows += n_rows
+        r = self.reader
+        if not self.enabled:
+            return
+        if self.bar is None:
+            more = (r.total is not None and r.done < r.total) or (r.total is None and last_chunk_full)
+            if not more:
+                return
+            from rich.console import Console
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+            cols = [TextColumn(self.verb), BarColumn(), TextColumn("{task.fields[rows]} rows")]
+            cols += [TimeElapsedColumn(), TimeRemainingColumn()]
+            self.bar = Progress(*cols, console=Console(stderr=True, force_terminal=True), transient=True)
+            self.task = self.bar.add_task(self.verb, total=r.total, rows=0)
+            self.bar.start()
+        self.bar.update(self.task, completed=r.done, rows=self.rows)
+
+    def stop(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m) -> None:
+    """Evaluate a batch file with ``classify`` or ``outcome`` (``kind``) and write the result."""
+    from ..io import batch, writers
+    from ..model.classify import classify
+    from ..model.outcome import outcome
+
+    if _same_file(input_path, output):
+        raise click.ClickException(f"{output}: is the input file; write the result to another file")
+    try:
+        out_fmt = writers.output_format(output, fmt, jsonl)
+        reader = batch.open_reader(input_path, chunk_size or batch.DEFAULT_CHUNK, stdin=sys.stdin)
+        capacity = reader.capacity() if out_fmt == "npz" else None
+        spec = writers.BatchSpec(kind, params, echo=not no_echo)
+        progress = _Progress(reader, not quiet and stderr_isatty(), "classifying" if kind == "classify" else "computing outcomes")
+        fn = classify if kind == "classify" else outcome
+        try:
+            with writers.open_writer(out_fmt, output, spec, capacity, stdout=sys.stdout) as writer:
+                for chunk, result in batch.evaluate_chunks(reader, fn, params, r_m):
+                    writer.write(chunk, result)
+                    progress.update(len(chunk), len(chunk) == reader.chunk_rows)
+        finally:
+            progress.stop()
+    except library_errors() as exc:
+        raise fail(exc) from None
+    except BrokenPipeError:
+        silence_stdout()
+        sys.exit(1)
+    except OSError as exc:
+        where = output if output not in (None, "-") else "stdout"
+        raise click.ClickException(f"{where}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None

@@ -1,0 +1,160 @@
+"""The columns of a batch result: one definition for CSV and .npz, for ``classify`` and ``outcome``.
+
+A chunk's result is a list of :class:`Column`: float64 values, booleans, or
+small integer codes with a *legend* (the names; code -1, "none", is the
+legend's last entry ""), so that a CSV writer prints names and an .npz writer
+stores the codes and the legend (``names = d["label_legend"][d["label"]]``).
+
+Order of the outcomes in a row: as in the JSON records, the more probable
+outcome first (``label``, ``probability``), its alternative second
+(``alt_label``, ``alt_probability``); for ``outcome`` the products of each are
+``label_*`` and ``alt_*``, and those of the B1 breakup variant ``breakup_*``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.classify import in_model_domain
+from ..model.collision_types import TYPES
+from ..model.outcomes import GROWTH, LABEL_CODES, LABELS
+
+__all__ = [
+    "Column",
+    "INPUT_COLUMNS",
+    "CLASSIFY_COLUMNS",
+    "PRODUCT_FIELDS",
+    "OUTCOME_COLUMNS",
+    "LEGENDS",
+    "classify_columns",
+    "outcome_columns",
+]
+
+#: The echoed input (left out with ``--no-echo``).
+INPUT_COLUMNS: tuple[str, ...] = ("m1", "m2", "v", "phi1", "phi2")
+#: Columns of ``dustmap classify --input`` (after the input columns).
+CLASSIFY_COLUMNS: tuple[str, ...] = (
+    "type",
+    "label",
+    "probability",
+    "alt_label",
+    "alt_probability",
+    "growth",
+    "alt_growth",
+    "p_breakup",
+    "first_is_projectile",
+    "in_model_domain",
+)
+#: Product columns of one outcome branch (prefix ``label_``, ``alt_`` or ``breakup_``):
+#: the three aggregate slots (target or merged body, projectile, second half of a broken body),
+#: the fragment population, and the transferred / eroded mass and the target's mass change.
+PRODUCT_FIELDS: tuple[str, ...] = (
+    "mass_target",
+    "mass_projectile",
+    "mass_half",
+    "phi_target",
+    "phi_projectile",
+    "phi_half",
+    "frag_mass",
+    "frag_largest",
+    "frag_phi",
+    "mass_transferred",
+    "mass_eroded",
+    "target_mass_change",
+)
+#: Columns of ``dustmap outcome --input`` (after the input columns).
+OUTCOME_COLUMNS: tuple[str, ...] = CLASSIFY_COLUMNS + tuple(
+    f"{b}_{f}" for b in ("label", "alt", "breakup") for f in PRODUCT_FIELDS
+)
+#: legend of each code column (code -1 is the last entry, "").
+LEGENDS: dict[str, tuple[str, ...]] = {
+    "type": TYPES + ("",),
+    "label": LABELS + ("",),
+    "alt_label": LABELS + ("",),
+    "growth": GROWTH + ("",),
+    "alt_growth": GROWTH + ("",),
+}
+
+
+@dataclass(frozen=True)
+class Column:
+    """One output column of a chunk: ``values`` (float64, bool or int8 codes) and, for codes, the ``legend``."""
+
+    name: str
+    values: np.ndarray
+    legend: tuple[str, ...] | None = None
+
+
+def _ordered(c):
+    """Label/alt codes, probabilities and growth with the more probable outcome first (as the JSON records)."""
+    lab, alt = np.ravel(c.label), np.ravel(c.alt_label)
+    g, ag = np.ravel(c.growth), np.ravel(c.alt_growth)
+    p = np.ravel(c.p_label).astype(float)
+    swap = (alt >= 0) & (1.0 - p > p)
+    lab, alt = np.where(swap, alt, lab), np.where(swap, lab, alt)
+    g, ag = np.where(swap, ag, g), np.where(swap, g, ag)
+    p = np.where(swap, 1.0 - p, p)
+    has_alt = (alt >= 0) & (p < 1.0)
+    alt = np.where(has_alt, alt, -1).astype(np.int8)
+    ag = np.where(has_alt, ag, -1).astype(np.int8)
+    return swap, lab.astype(np.int8), alt, p, has_alt, g.astype(np.int8), ag
+
+
+def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
+    """The columns of ``dustmap classify --input`` for a classified chunk (``echo``: with the input columns)."""
+    _, lab, alt, p, has_alt, g, ag = _ordered(c)
+    b1 = LABEL_CODES["B1"]
+    p_b1 = np.where(lab == b1, p, 0.0) + np.where(has_alt & (alt == b1), 1.0 - p, 0.0)
+    cols = [Column(k, a) for k, a in zip(INPUT_COLUMNS, chunk.arrays)] if echo else []
+    cols += [
+        Column("type", np.ravel(c.ctype).astype(np.int8), LEGENDS["type"]),
+        Column("label", lab, LEGENDS["label"]),
+        Column("probability", p),
+        Column("alt_label", alt, LEGENDS["alt_label"]),
+        Column("alt_probability", np.where(has_alt, 1.0 - p, 0.0)),
+        Column("growth", g, LEGENDS["growth"]),
+        Column("alt_growth", ag, LEGENDS["alt_growth"]),
+        Column("p_breakup", p_b1 * c.p_frag),
+        Column("first_is_projectile", np.ravel(c.first_is_projectile).astype(bool)),
+        Column("in_model_domain", np.ravel(in_model_domain(c.mp, c.mt, c.v))),
+    ]
+    return cols
+
+
+def _product_columns(prefix: str, prod) -> list[Column]:
+    """The PRODUCT_FIELDS of one branch ``prod`` (mass/phi as (n, 3), the rest (n,))."""
+    mass, phi = prod.mass, prod.phi
+    vals = [mass[:, 0], mass[:, 1], mass[:, 2], phi[:, 0], phi[:, 1], phi[:, 2]]
+    vals += [getattr(prod, f) for f in PRODUCT_FIELDS[6:]]
+    return [Column(f"{prefix}_{f}", np.ascontiguousarray(v, dtype=float)) for f, v in zip(PRODUCT_FIELDS, vals)]
+
+
+def outcome_columns(chunk, o, echo: bool = True) -> list[Column]:
+    """The columns of ``dustmap outcome --input``: the classify columns plus the products of every branch.
+
+    Where the alternative is the more probable outcome it is listed first, so
+    ``label_*`` are then the products of ``o.alternative`` and ``alt_*`` those
+    of ``o.primary``.
+    """
+    c = o.classification
+    swap = _ordered(c)[0]
+    first = _merge_branches(o.primary, o.alternative, swap)
+    second = _merge_branches(o.alternative, o.primary, swap)
+    breakup = _merge_branches(o.breakup, o.breakup, np.zeros_like(swap))
+    cols = classify_columns(chunk, c, echo)
+    return cols + _product_columns("label", first) + _product_columns("alt", second) + _product_columns("breakup", breakup)
+
+
+def _merge_branches(a, b, take_b):
+    """A Products-like namespace: branch ``a``, with branch ``b`` where ``take_b``."""
+    from types import SimpleNamespace
+
+    t = np.asarray(take_b)
+    fields = {}
+    for f in ("mass", "phi"):
+        fields[f] = np.where(t[:, None], getattr(b, f).reshape(-1, 3), getattr(a, f).reshape(-1, 3))
+    for f in PRODUCT_FIELDS[6:]:
+        fields[f] = np.where(t, np.ravel(getattr(b, f)), np.ravel(getattr(a, f)))
+    return SimpleNamespace(**fields)

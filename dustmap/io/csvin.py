@@ -1,0 +1,196 @@
+"""Reading a CSV batch in chunks: bounded lines, bounded chunks, decimal cells only (``dustmap classify --input FILE.csv``)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import re
+from typing import Iterator
+
+import numpy as np
+
+from .batch import DEFAULT_CHUNK, REQUIRED, BatchInputError, BatchReader, Chunk
+from .yamlfile import parse_number, short
+
+__all__ = ["CsvReader", "MAX_LINE_CHARS", "CHUNK_CHARS"]
+
+#: Longest CSV line accepted (characters); a longer one is an error, not a memory hog.
+MAX_LINE_CHARS = 1 << 20
+#: Characters of CSV text per chunk: memory stays bounded whatever the number of columns.
+CHUNK_CHARS = 1 << 24
+_NOT_DECIMAL = re.compile(r"[^0-9eE+\-. \t]")
+
+
+class CsvReader(BatchReader):
+    """Chunks of a CSV file (or of text on stdin).
+
+    Before the header, lines starting with ``#`` are comments (dustmap's own
+    CSV outputs start with a ``# dustmap {...}`` meta line, so they can be read
+    back).  Only the five input columns of a row are kept; a chunk ends at
+    ``chunk_rows`` rows or :data:`CHUNK_CHARS` characters, whichever comes
+    first.  Text is UTF-8 (a byte-order mark is skipped), on stdin too.
+    Cells are decimal numbers (:data:`dustmap.io.yamlfile.FLOAT_RE`, blanks
+    around them allowed); ``nan``, ``inf``, ``1_000`` and the like are not
+    numbers.
+    """
+
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, stream=None):
+        super().__init__(source, chunk_rows)
+        self.unit = "bytes"
+        self._stream = stream
+        self._reader = None
+        self._line = 0
+        if stream is None:
+            try:
+                self.total = os.path.getsize(source)
+            except OSError:
+                self.total = None
+
+    def _err(self, msg: str) -> BatchInputError:
+        return BatchInputError(f"{self.source}: {msg}")
+
+    def capacity(self) -> int | None:
+        """An upper bound of the number of data rows (the number of lines), or None for stdin."""
+        if self._stream is not None:
+            return None
+        fh, _ = self._open_binary()
+        count = 0
+        with fh:
+            while True:
+                block = fh.read(1 << 24)
+                if not block:
+                    break
+                count += block.count(b"\n")
+        return count + 1
+
+    def _open_binary(self):
+        if self._stream is not None:
+            buf = getattr(self._stream, "buffer", None)
+            return (buf, False) if buf is not None else (self._stream, False)
+        try:
+            return open(self.source, "rb"), True
+        except FileNotFoundError:
+            raise self._err("input file not found") from None
+        except IsADirectoryError:
+            raise self._err("is a directory, not an input file") from None
+        except OSError as exc:
+            raise self._err(f"cannot open input file ({exc.strerror or exc.__class__.__name__})") from None
+
+    def _lines(self, fh) -> Iterator[str]:
+        """The text lines, each at most :data:`MAX_LINE_CHARS` long; ``#`` lines before the header are skipped.
+
+        Skipped comment lines are yielded as empty lines so that the csv
+        module's line numbers stay the file's.
+        """
+        preamble = True
+        while True:
+            line = fh.readline(MAX_LINE_CHARS + 1)
+            if not line:
+                return
+            self._line += 1
+            if len(line) > MAX_LINE_CHARS:
+                raise self._err(f"line {self._line} is longer than {MAX_LINE_CHARS} characters")
+            self._chars += len(line)
+            if preamble:
+                if line.lstrip().startswith("#"):
+                    yield "\n"
+                    continue
+                preamble = not line.strip()
+            yield line
+
+    def __iter__(self) -> Iterator[Chunk]:
+        raw, close = self._open_binary()
+        text = raw if isinstance(raw, io.TextIOBase) else io.TextIOWrapper(raw, encoding="utf-8-sig", newline="")
+        self._chars = 0
+        try:
+            yield from self._read(text)
+        except UnicodeDecodeError:
+            raise self._err("not UTF-8 text (is it a CSV file?)") from None
+        except csv.Error as exc:
+            line = self._reader.line_num if self._reader is not None else "?"
+            raise self._err(f"malformed CSV at line {line}: {exc}") from None
+        finally:
+            if text is not raw:
+                text.detach()  # leave stdin's buffer open
+            if close:
+                raw.close()
+
+    def _position(self, fh) -> int:
+        return self._chars
+
+    def _header(self, reader) -> tuple[list[int], int]:
+        header = None
+        for row in reader:
+            if row and any(x.strip() for x in row):
+                header = row
+                break
+        if header is None:
+            raise self._err(f"empty input: expected a header row with columns {', '.join(REQUIRED)}")
+        names = [h.strip().lower() for h in header]
+        missing = [c for c in REQUIRED if c not in names]
+        if missing:
+            found = short(", ".join(h.strip() for h in header) or "(none)", 200)
+            raise self._err(
+                f"missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} in the header (found: {found})"
+            )
+        for c in REQUIRED:
+            if names.count(c) > 1:
+                raise self._err(f"column '{c}' appears more than once in the header")
+        return [names.index(c) for c in REQUIRED], len(header)
+
+    def _rows(self, reader, idx, ncol, start):
+        """The next chunk's rows (the five input fields only) and their line numbers."""
+        rows: list[list[str]] = []
+        lines: list[int] = []
+        chars0 = self._chars
+        for row in reader:
+            if not row or (len(row) == 1 and not row[0].strip()):
+                continue  # empty line: not a data row
+            if len(row) != ncol:
+                raise self._err(
+                    f"row {start + len(rows)} (line {reader.line_num}): expected {ncol} fields like the header, got {len(row)}"
+                )
+            rows.append([row[j] for j in idx])
+            lines.append(reader.line_num)
+            if len(rows) >= self.chunk_rows or self._chars - chars0 >= CHUNK_CHARS:
+                break
+        return rows, lines
+
+    def _read(self, fh) -> Iterator[Chunk]:
+        reader = self._reader = csv.reader(self._lines(fh))
+        idx, ncol = self._header(reader)
+        start = 1
+        while True:
+            rows, lines = self._rows(reader, idx, ncol, start)
+            if not rows:
+                break
+            cols = list(zip(*rows))
+            del rows
+            arrays = [self._column(name, col, start, lines) for name, col in zip(REQUIRED, cols)]
+            del cols
+            self.done = self._position(fh)
+            yield Chunk(start, *arrays, lines=np.asarray(lines, dtype=np.int64))
+            start += len(lines)
+        if self.total is not None:
+            self.done = self.total
+
+    def _column(self, name: str, col, start: int, lines) -> np.ndarray:
+        """float64 values of one text column; a cell that is not a decimal number is an error naming its row."""
+        try:
+            values = np.array(col, dtype=np.float64)
+            if _NOT_DECIMAL.search("".join(col)):
+                raise ValueError
+            return values
+        except (ValueError, TypeError):
+            k = _first_unparsable(col)
+            val = col[k].strip()
+            what = "empty value" if not val else f"{short(val)} is not a number"
+            raise self._err(f"row {start + k} (line {lines[k]}): column '{name}': {what}") from None
+
+
+def _first_unparsable(col) -> int:
+    for k, s in enumerate(col):
+        if parse_number(s) is None:
+            return k
+    return 0  # pragma: no cover - only called after a failed conversion

@@ -1,0 +1,115 @@
+"""Reading an ``.npz`` batch member by member, in chunks, never whole (``dustmap classify --input FILE.npz``)."""
+
+from __future__ import annotations
+
+import zipfile
+import zlib
+from typing import Iterator
+
+import numpy as np
+
+from .batch import DEFAULT_CHUNK, REQUIRED, BatchInputError, BatchReader, Chunk
+from .yamlfile import short
+
+__all__ = ["NpzReader"]
+
+#: What a damaged archive raises while it is read (compression methods zipfile lacks raise
+#: NotImplementedError, encrypted members RuntimeError).
+_ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError, ValueError, zlib.error)
+
+
+class NpzReader(BatchReader):
+    """Read the five arrays of an .npz file member by member, chunk by chunk."""
+
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK):
+        super().__init__(source, chunk_rows)
+        self.unit = "rows"
+
+    def _err(self, msg: str) -> BatchInputError:
+        return BatchInputError(f"{self.source}: {msg}")
+
+    def _open(self):
+        """The open archive, the five member handles, their dtypes and the row count."""
+        try:
+            zf = zipfile.ZipFile(self.source)
+        except FileNotFoundError:
+            raise self._err("input file not found") from None
+        except IsADirectoryError:
+            raise self._err("is a directory, not an input file") from None
+        except (zipfile.BadZipFile, OSError, ValueError):
+            raise self._err("not a valid .npz file") from None
+        handles = []
+        try:
+            members = {n[:-4]: n for n in zf.namelist() if n.endswith(".npy")}
+            missing = [c for c in REQUIRED if c not in members]
+            if missing:
+                found = short(", ".join(sorted(members)) or "(none)", 200)
+                raise self._err(f"missing array{'s' if len(missing) > 1 else ''} {', '.join(missing)} (found: {found})")
+            dtypes, n = [], None
+            for name in REQUIRED:
+                fh = zf.open(members[name])
+                handles.append(fh)
+                shape, dtype = self._header(fh, name)
+                if n is None:
+                    n = shape[0]
+                elif shape[0] != n:
+                    raise self._err(f"arrays m1 and {name} have different lengths ({n} and {shape[0]})")
+                dtypes.append(dtype)
+        except BaseException as exc:
+            for fh in handles:
+                fh.close()
+            zf.close()
+            if isinstance(exc, _ZIP_ERRORS) and not isinstance(exc, BatchInputError):
+                raise self._err(f"corrupt .npz file ({exc.__class__.__name__})") from None
+            raise
+        return zf, handles, dtypes, n
+
+    def capacity(self) -> int:
+        """The number of rows (from the array headers)."""
+        zf, handles, _, n = self._open()
+        for fh in handles:
+            fh.close()
+        zf.close()
+        return n
+
+    def __iter__(self) -> Iterator[Chunk]:
+        zf, handles, dtypes, n = self._open()
+        try:
+            self.total = n
+            for s in range(0, n, self.chunk_rows):
+                k = min(self.chunk_rows, n - s)
+                arrays = []
+                for fh, dtype, name in zip(handles, dtypes, REQUIRED):
+                    buf = fh.read(k * dtype.itemsize)
+                    if len(buf) != k * dtype.itemsize:
+                        raise self._err(f"array '{name}' is truncated")
+                    arrays.append(np.frombuffer(buf, dtype=dtype).astype(np.float64))
+                self.done = s + k
+                yield Chunk(s + 1, *arrays)
+        except BatchInputError:
+            raise
+        except _ZIP_ERRORS as exc:
+            raise self._err(f"corrupt .npz file ({exc.__class__.__name__})") from None
+        finally:
+            for fh in handles:
+                fh.close()
+            zf.close()
+
+    def _header(self, fh, name):
+        try:
+            version = np.lib.format.read_magic(fh)
+            if version == (1, 0):
+                shape, fortran, dtype = np.lib.format.read_array_header_1_0(fh)
+            elif version == (2, 0):
+                shape, fortran, dtype = np.lib.format.read_array_header_2_0(fh)
+            else:
+                raise self._err(f"array '{name}' uses unsupported .npy format version {version}")
+        except (ValueError, SyntaxError, OverflowError) as exc:
+            if isinstance(exc, BatchInputError):
+                raise
+            raise self._err(f"array '{name}' is not a valid .npy array") from None
+        if dtype.hasobject or dtype.kind not in "fiu":
+            raise self._err(f"array '{name}' has dtype {short(str(dtype))}; expected numbers")
+        if len(shape) != 1:
+            raise self._err(f"array '{name}' must be 1-D, got shape {shape}")
+        return shape, dtype

@@ -1,0 +1,190 @@
+"""An uncompressed ``.npz`` written in one pass, column chunks straight into their place in the archive.
+
+``numpy.savez`` needs every column whole in memory; assembling the archive
+from per-column temporary files writes the output twice.  When the number of
+rows is known in advance (an upper bound suffices), every member's place in
+the archive is known too: :class:`NpzStream` reserves, for each column, a
+ZIP member of ``128 + capacity * itemsize`` bytes (a fixed-size ``.npy``
+header and the data), writes each chunk of each column at its offset, keeps
+the CRC-32 of every member's data as it goes, and at the end writes the
+``.npy`` headers (with the true row count), small extra members (legends,
+meta), the ZIP headers and the central directory (ZIP64, stored, no
+compression).  Unused capacity is zero padding at the end of a member, which
+``numpy.load`` never reads.  Readers: ``numpy.load`` / ``zipfile``; the file
+is a valid ZIP for ``unzip -t``.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+
+import numpy as np
+
+__all__ = ["NpzStream", "crc32_combine"]
+
+_NPY_HEADER = 128  # bytes of the fixed-size .npy v1.0 header (a multiple of 64)
+_DOS_DATE = (0 << 9) | (1 << 5) | 1  # 1980-01-01, 00:00: reproducible archives
+
+
+# --------------------------------------------------------------------------
+# CRC-32 of a concatenation from the CRCs of its parts (zlib's crc32_combine)
+# --------------------------------------------------------------------------
+def _gf2_times(mat, vec):
+    out = 0
+    i = 0
+    while vec:
+        if vec & 1:
+            out ^= mat[i]
+        vec >>= 1
+        i += 1
+    return out
+
+
+def _gf2_square(mat):
+    return [_gf2_times(mat, mat[n]) for n in range(32)]
+
+
+def crc32_combine(crc1: int, crc2: int, len2: int) -> int:
+    """CRC-32 of ``A + B`` from ``crc1 = crc32(A)``, ``crc2 = crc32(B)`` and ``len2 = len(B)``."""
+    if len2 <= 0:
+        return crc1
+    odd = [0xEDB88320] + [1 << n for n in range(31)]  # operator for one zero bit
+    even = _gf2_square(odd)  # two zero bits
+    odd = _gf2_square(even)  # four zero bits
+    while True:
+        even = _gf2_square(odd)  # first pass: one zero byte
+        if len2 & 1:
+            crc1 = _gf2_times(even, crc1)
+        len2 >>= 1
+        if not len2:
+            break
+        odd = _gf2_square(even)
+        if len2 & 1:
+            crc1 = _gf2_times(odd, crc1)
+        len2 >>= 1
+        if not len2:
+            break
+    return crc1 ^ crc2
+
+
+def _npy_header(dtype: np.dtype, n: int) -> bytes:
+    """A .npy v1.0 header of exactly :data:`_NPY_HEADER` bytes for a 1-D (or 0-d, n < 0) array."""
+    shape = "()" if n < 0 else f"({n},)"
+    text = f"{{'descr': {np.lib.format.dtype_to_descr(dtype)!r}, 'fortran_order': False, 'shape': {shape}, }}"
+    body = text.ljust(_NPY_HEADER - 10 - 1) + "\n"
+    return b"\x93NUMPY\x01\x00" + struct.pack("<H", len(body)) + body.encode("latin1")
+
+
+def _local_header(name: bytes, crc: int, size: int) -> bytes:
+    extra = struct.pack("<HHQQ", 1, 16, size, size)  # ZIP64: uncompressed, compressed
+    return struct.pack(
+        "<IHHHHHIIIHH", 0x04034B50, 45, 0, 0, 0, _DOS_DATE, crc, 0xFFFFFFFF, 0xFFFFFFFF, len(name), len(extra)
+    ) + name + extra
+
+
+def _central_header(name: bytes, crc: int, size: int, offset: int) -> bytes:
+    extra = struct.pack("<HHQQQ", 1, 24, size, size, offset)
+    return struct.pack(
+        "<IHHHHHHIIIHHHHHII", 0x02014B50, 45, 45, 0, 0, 0, _DOS_DATE, crc, 0xFFFFFFFF, 0xFFFFFFFF,
+        len(name), len(extra), 0, 0, 0, 0o644 << 16, 0xFFFFFFFF,
+    ) + name + extra
+
+
+def _local_header_size(name: bytes) -> int:
+    return 30 + len(name) + 20
+
+
+class NpzStream:
+    """Write named 1-D columns of known dtypes into an ``.npz``, chunk by chunk, in one pass.
+
+    Parameters
+    ----------
+    fh : binary file object
+        Seekable, opened for writing at position 0 (e.g. a temporary output file).
+    columns : sequence of (name, dtype)
+        The columns, in archive order.
+    capacity : int
+        An upper bound of the number of rows.
+
+    Use :meth:`append` for each chunk (a mapping name -> array, rows in order),
+    then :meth:`close` with the small extra arrays (any shape, e.g. legends).
+    """
+
+    def __init__(self, fh, columns, capacity: int):
+        self.fh = fh
+        self.capacity = int(capacity)
+        self.n = 0
+        self.members = []  # (name bytes, dtype, local header offset, data offset)
+        offset = 0
+        for name, dtype in columns:
+            dtype = np.dtype(dtype)
+            key = (name + ".npy").encode()
+            data = offset + _local_header_size(key) + _NPY_HEADER
+            self.members.append((key, dtype, offset, data))
+            offset = data + self.capacity * dtype.itemsize
+        self.end = offset
+        self.crc = [0] * len(self.members)
+        self.index = {m[0][:-4].decode(): k for k, m in enumerate(self.members)}
+
+    def append(self, arrays) -> None:
+        """Write the next rows of every column (equal lengths)."""
+        k = None
+        for name, a in arrays.items():
+            j = self.index[name]
+            key, dtype, _, data = self.members[j]
+            buf = np.ascontiguousarray(a, dtype=dtype).tobytes()
+            k = len(buf) // dtype.itemsize if k is None else k
+            if self.n + k > self.capacity:
+                raise ValueError(f"more rows than the reserved capacity {self.capacity}")
+            self.fh.seek(data + self.n * dtype.itemsize)
+            self.fh.write(buf)
+            self.crc[j] = zlib.crc32(buf, self.crc[j])
+        self.n += k or 0
+
+    def close(self, extra=None) -> None:
+        """Write the headers, the ``extra`` members (name -> small array) and the central directory."""
+        central = []
+        for j, (key, dtype, local, data) in enumerate(self.members):
+            header = _npy_header(dtype, self.n)
+            pad = (self.capacity - self.n) * dtype.itemsize
+            crc = self.crc[j]
+            if pad:
+                crc = _crc_zeros(crc, pad)
+                self.fh.seek(data + self.capacity * dtype.itemsize - 1)
+                self.fh.write(b"\0")  # the member's last byte: the zero padding exists on disk
+            crc = crc32_combine(zlib.crc32(header), crc, self.capacity * dtype.itemsize)
+            size = _NPY_HEADER + self.capacity * dtype.itemsize
+            self.fh.seek(local)
+            self.fh.write(_local_header(key, crc, size) + header)
+            central.append(_central_header(key, crc, size, local))
+        offset = self.end
+        self.fh.seek(offset)
+        for name, arr in (extra or {}).items():
+            arr = np.ascontiguousarray(arr)
+            payload = _npy_header(arr.dtype, arr.size if arr.ndim else -1) + arr.tobytes()
+            key = (name + ".npy").encode()
+            crc = zlib.crc32(payload)
+            self.fh.write(_local_header(key, crc, len(payload)) + payload)
+            central.append(_central_header(key, crc, len(payload), offset))
+            offset += _local_header_size(key) + len(payload)
+        self._finish(central, offset)
+
+    def _finish(self, central, cd_offset: int) -> None:
+        cd = b"".join(central)
+        self.fh.write(cd)
+        z64 = cd_offset + len(cd)
+        n = len(central)
+        self.fh.write(struct.pack("<IQHHIIQQQQ", 0x06064B50, 44, 45, 45, 0, 0, n, n, len(cd), cd_offset))
+        self.fh.write(struct.pack("<IIQI", 0x07064B50, 0, z64, 1))
+        self.fh.write(struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, min(n, 0xFFFF), min(n, 0xFFFF), 0xFFFFFFFF, 0xFFFFFFFF, 0))
+        self.fh.truncate()
+
+
+def _crc_zeros(crc: int, count: int) -> int:
+    """CRC-32 continued over ``count`` zero bytes."""
+    block = bytes(min(count, 1 << 20))
+    while count > len(block):
+        crc = zlib.crc32(block, crc)
+        count -= len(block)
+    return zlib.crc32(bytes(count), crc)
