@@ -30,6 +30,7 @@ class _LazyGroup(click.Group):
         "outcome": ("dustmap.cli.outcome", "outcome_cmd"),
         "map": ("dustmap.cli.map", "map_command"),
         "params": ("dustmap.cli.params", "params_cmd"),
+        "check": ("dustmap.cli.check", "check_cmd"),
     }
 
     def invoke(self, ctx):

@@ -21,15 +21,16 @@ _ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, Runti
 class NpzReader(BatchReader):
     """Read the five arrays of an .npz file member by member, chunk by chunk."""
 
-    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK):
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, names: tuple[str, ...] = REQUIRED):
         super().__init__(source, chunk_rows)
         self.unit = "rows"
+        self.names = tuple(names)
 
     def _err(self, msg: str) -> BatchInputError:
         return BatchInputError(f"{self.source}: {msg}")
 
     def _open(self):
-        """The open archive, the five member handles, their dtypes and the row count."""
+        """The open archive, the member handles of :attr:`names`, their dtypes and the row count."""
         try:
             zf = zipfile.ZipFile(self.source)
         except FileNotFoundError:
@@ -41,12 +42,12 @@ class NpzReader(BatchReader):
         handles = []
         try:
             members = {n[:-4]: n for n in zf.namelist() if n.endswith(".npy")}
-            missing = [c for c in REQUIRED if c not in members]
+            missing = [c for c in self.names if c not in members]
             if missing:
                 found = short(", ".join(sorted(members)) or "(none)", 200)
                 raise self._err(f"missing array{'s' if len(missing) > 1 else ''} {', '.join(missing)} (found: {found})")
             dtypes, n = [], None
-            for name in REQUIRED:
+            for name in self.names:
                 fh = zf.open(members[name])
                 handles.append(fh)
                 shape, dtype = self._header(fh, name)
@@ -72,20 +73,21 @@ class NpzReader(BatchReader):
         zf.close()
         return n
 
-    def __iter__(self) -> Iterator[Chunk]:
+    def arrays(self) -> Iterator[dict[str, np.ndarray]]:
+        """Chunks of every column of :attr:`names` (name -> array in its stored dtype)."""
         zf, handles, dtypes, n = self._open()
         try:
             self.total = n
             for s in range(0, n, self.chunk_rows):
                 k = min(self.chunk_rows, n - s)
-                arrays = []
-                for fh, dtype, name in zip(handles, dtypes, REQUIRED):
+                out = {}
+                for fh, dtype, name in zip(handles, dtypes, self.names):
                     buf = fh.read(k * dtype.itemsize)
                     if len(buf) != k * dtype.itemsize:
                         raise self._err(f"array '{name}' is truncated")
-                    arrays.append(np.frombuffer(buf, dtype=dtype).astype(np.float64))
+                    out[name] = np.frombuffer(buf, dtype=dtype)
                 self.done = s + k
-                yield Chunk(s + 1, *arrays)
+                yield out
         except BatchInputError:
             raise
         except _ZIP_ERRORS as exc:
@@ -94,6 +96,13 @@ class NpzReader(BatchReader):
             for fh in handles:
                 fh.close()
             zf.close()
+
+    def __iter__(self) -> Iterator[Chunk]:
+        start = 1
+        for arrays in self.arrays():
+            chunk = Chunk(start, *(arrays[name].astype(np.float64) for name in REQUIRED))
+            start += len(chunk)
+            yield chunk
 
     def _header(self, fh, name):
         try:
@@ -108,7 +117,7 @@ class NpzReader(BatchReader):
             if isinstance(exc, BatchInputError):
                 raise
             raise self._err(f"array '{name}' is not a valid .npy array") from None
-        if dtype.hasobject or dtype.kind not in "fiu":
+        if dtype.hasobject or dtype.kind not in ("fiu" if name in REQUIRED else "fiub"):
             raise self._err(f"array '{name}' has dtype {short(str(dtype))}; expected numbers")
         if len(shape) != 1:
             raise self._err(f"array '{name}' must be 1-D, got shape {shape}")

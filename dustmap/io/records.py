@@ -164,7 +164,7 @@ def outcome_record(o, params, i: int = 0, meta: dict | None = None, row: int | N
         outs.append(
             {
                 **_entry(entry, c, i),
-                "equations": equations(label, rec["type"], rec["projectile"]["mass"], rec["v"], params, variant),
+                "equations": equations(label, rec["type"], _f(c.mp[i]), _f(c.v[i]), params, variant),
                 "mass_transferred": _f(prod.mass_transferred[i]),
                 "mass_eroded": _f(prod.mass_eroded[i]),
                 "target_mass_change": _f(prod.target_mass_change[i]),
