@@ -226,12 +226,7 @@ def _same_number(a: str, b: str, rtol: float) -> bool:
 def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     from .npzin import NpzReader
 
-    try:
-        with np.load(path, allow_pickle=False) as d:
-            meta = json.loads(d["meta"].item()) if "meta" in d.files else None
-            files = list(d.files)
-    except (OSError, ValueError, KeyError) as exc:
-        raise CheckError(f"{path}: not a dustmap .npz output ({exc.__class__.__name__})") from None
+    meta, files = _npz_meta(path)
     if meta is None:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
     report, spec = _table_spec(path, meta, params, "npz")
@@ -245,6 +240,22 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     except ValueError as exc:  # BatchInputError
         raise CheckError(str(exc)) from None
     return report
+
+
+def _npz_meta(path):
+    """The meta mapping (or None) and the member names of an .npz, read with zipfile (no pickles)."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as zf:
+            files = [n[:-4] for n in zf.namelist() if n.endswith(".npy")]
+            if "meta" not in files:
+                return None, files
+            with zf.open("meta.npy") as fh:
+                arr = np.lib.format.read_array(fh, allow_pickle=False)
+        return json.loads(arr.item()), files
+    except (zipfile.BadZipFile, OSError, ValueError, KeyError, EOFError) as exc:
+        raise CheckError(f"{path}: not a dustmap .npz output ({exc.__class__.__name__})") from None
 
 
 def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
