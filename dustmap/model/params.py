@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load
-from .parameters import PARAM_SPECS, PARAMETERS, POS, ParamSpec
+from .parameters import ORDERED_PAIRS, PARAM_SPECS, PARAMETERS, POS, ParamSpec
 
 __all__ = [
     "Params",
@@ -171,10 +171,9 @@ def _build(raw: Mapping[str, Any], where: str):
     # cross-key consistency
     if len(vals["exp18_polygon_v"]) != len(vals["exp18_polygon_m"]):
         raise ParameterError(f"{where}: exp18_polygon_v and exp18_polygon_m must have the same length")
-    if not vals["phi_1"] < vals["phi_2"]:
-        raise ParameterError(f"{where}: parameter 'phi_1' must be smaller than 'phi_2'")
-    if not vals["pP_s2_mass_max"] < vals["pP_b2_mass_min"]:
-        raise ParameterError(f"{where}: parameter 'pP_s2_mass_max' must be smaller than 'pP_b2_mass_min'")
+    for small, large in ORDERED_PAIRS:
+        if not vals[small] < vals[large]:
+            raise ParameterError(f"{where}: parameter '{small}' must be smaller than '{large}'")
     return Params(**vals, source=where)
 
 

@@ -73,11 +73,11 @@ def test_user_file_round_trip(tmp_path):
 @pytest.mark.parametrize(
     "key, value, message",
     [
-        ("epsilon", -0.1, "parameter 'epsilon' must lie in (0, 1]"),
-        ("G", 0.0, "parameter 'G' must be > 0"),
+        ("epsilon", -0.1, "parameter 'epsilon' must lie in [0.001, 1], got -0.1"),
+        ("G", 0.0, "parameter 'G' must lie in [1, 1e+12], got 0"),
         ("G", "soft", "parameter 'G' must be a number"),
-        ("phi_c", 1.5, "parameter 'phi_c' must lie in (0, 1]"),
-        ("r_m", 0.5, "parameter 'r_m' must lie in [1, inf)"),
+        ("phi_c", 1.5, "parameter 'phi_c' must lie in [0.05, 0.95], got 1.5"),
+        ("r_m", 0.5, "parameter 'r_m' must lie in [1, 100000], got 0.5"),
         ("s2_phi", "max", "parameter 's2_phi' must be one of"),
         ("exp18_polygon_v", [1.0, 2.0], "needs at least 3 vertices"),
         ("E0", True, "parameter 'E0' must be a number"),
@@ -144,7 +144,7 @@ def test_overrides_on_default():
     [
         ({"epsilom": "0.2"}, "unknown parameter key 'epsilom'"),
         ({"epsilon": "abc"}, "parameter 'epsilon' must be a number"),
-        ({"phi_c": "0"}, "parameter 'phi_c' must lie in (0, 1]"),
+        ({"phi_c": "0"}, "parameter 'phi_c' must lie in [0.05, 0.95], got 0"),
         ({"T": "nan"}, "parameter 'T' must be"),
     ],
 )

@@ -1,0 +1,248 @@
+"""Every parameter at the ends of its accepted range computes the whole model (docs/model.md D23).
+
+For every declared parameter (:data:`dustmap.model.parameters.PARAMETERS`, so a
+new parameter is swept without touching this file) the sweep sets it to the
+lowest and the highest value its range accepts, the others at their defaults,
+and computes
+
+* ``dustmap.outcome`` (which runs ``dustmap.classify``) over one batch that
+  covers the whole supported input domain: all eight collision types, masses
+  1e-30..1e30 g with mass ratios 1..1e60, v 1e-30..1e30 cm/s, phi 1e-30..1,
+  points just either side of phi_c and r_m, and random points;
+* ``dustmap.maps.compute_all`` at resolution 24, on the paper's axes and on
+  the whole supported domain;
+
+with numpy's overflow, division-by-zero and invalid-value conditions raised
+as errors, and asserts: no NaN or inf, every type reached, probabilities in
+[0, 1], mass conserved in every branch, 0 < phi <= 1, non-negative masses.
+The default set (every parameter at its typical value) is one more case.
+
+* An open range end is swept at the nearest float inside it
+  (:func:`math.nextafter`); every float range must be finite.
+* A choice is swept at every choice.
+* A list parameter (the Exp 18 polygon) is swept at its default scaled in
+  log so that it touches the lower and the upper end of its range, and at the
+  valid polygons of :data:`POLYGONS`.
+* An ordered pair (:data:`dustmap.model.parameters.ORDERED_PAIRS`) whose
+  partner's default would violate the order moves the partner to the far end
+  of its own range.
+
+A few collisions at range ends also go through the CLI (``--set``), and a
+value just outside a range is a one-line error naming the parameter and range.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from dustmap import LABELS, TYPES, load_params, outcome
+from dustmap.cli import main
+from dustmap.maps import MapSettings, compute_all
+from dustmap.model.classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
+from dustmap.model.parameters import ORDERED_PAIRS, PARAM_SPECS, PARAMETERS
+from dustmap.model.params import ParameterError
+
+DEFAULT = load_params()
+#: Largest frag_phi accepted: 1 plus the rounding of the five operations of
+#: m / (rho0 (m_p / (rho0 phi_p) + m_t / (rho0 phi_t))).
+FRAG_PHI_MAX = 1.0 + 5 * np.finfo(float).eps
+
+#: Valid Exp 18 polygons other than the default, (velocities [cm/s], masses [g]).
+POLYGONS = {
+    "triangle": ((30.0, 300.0, 100.0), (1e-9, 1e-9, 1e-5)),
+    # crossing edges: the even-odd rule still defines an island
+    "bow_tie": ((10.0, 1000.0, 10.0, 1000.0), (1e-9, 1e-5, 1e-5, 1e-9)),
+    # a horizontal edge and a vertex on the pC mass limit, as the default has
+    "flat_top": ((50.0, 500.0, 500.0, 50.0), (1e-8, 1e-8, 1.6e-4, 1.6e-4)),
+}
+
+
+# --------------------------------------------------------------------------
+# the sweep cases
+# --------------------------------------------------------------------------
+def range_ends(spec) -> tuple[float, float]:
+    """Lowest and highest value the declared bounds accept (nearest float inside an open end)."""
+    lo, hi, lo_inc, hi_inc = spec.bounds
+    return (lo if lo_inc else math.nextafter(lo, hi)), (hi if hi_inc else math.nextafter(hi, lo))
+
+
+def _with_partners(overrides: dict) -> dict:
+    """Move the partner of an ordered pair to the far end of its range where the default would violate the order."""
+    out = dict(overrides)
+    for small, large in ORDERED_PAIRS:
+        if small in overrides and not overrides[small] < getattr(DEFAULT, large):
+            out[large] = range_ends(PARAM_SPECS[large])[1]
+        if large in overrides and not getattr(DEFAULT, small) < overrides[large]:
+            out[small] = range_ends(PARAM_SPECS[small])[0]
+    return out
+
+
+def _scaled_list(values, target: float, end: str, spec) -> tuple[float, ...]:
+    """``values`` multiplied so that their minimum (``end="min"``) or maximum becomes ``target``."""
+    lg = np.log10(np.asarray(values, dtype=float))
+    k = int(np.argmin(lg)) if end == "min" else int(np.argmax(lg))
+    out = 10.0 ** np.clip(lg + (math.log10(target) - lg[k]), *np.log10(range_ends(spec)))
+    out[k] = target
+    return tuple(float(x) for x in out)
+
+
+def sweep_cases() -> list[tuple[str, dict]]:
+    """(id, overrides) of every sweep case; the first is the default set."""
+    cases = [("defaults", {})]
+    for spec in PARAMETERS:
+        if spec.kind == "choice":
+            cases += [(f"{spec.name}={c}", {spec.name: c}) for c in spec.choices]
+            continue
+        lo, hi = range_ends(spec)
+        if spec.kind == "float":
+            cases += [(f"{spec.name}=min", _with_partners({spec.name: lo})), (f"{spec.name}=max", _with_partners({spec.name: hi}))]
+        else:
+            default = getattr(DEFAULT, spec.name)
+            cases += [
+                (f"{spec.name}=min", {spec.name: _scaled_list(default, lo, "min", spec)}),
+                (f"{spec.name}=max", {spec.name: _scaled_list(default, hi, "max", spec)}),
+            ]
+    cases += [(f"exp18_polygon={k}", {"exp18_polygon_v": v, "exp18_polygon_m": m}) for k, (v, m) in POLYGONS.items()]
+    return cases
+
+
+CASES = sweep_cases()
+
+
+# --------------------------------------------------------------------------
+# the input batch and the checks
+# --------------------------------------------------------------------------
+def collision_batch(p, n_random: int = 20_000):
+    """(m1, m2, v, phi1, phi2) over the whole supported domain, for the parameter set ``p``.
+
+    A log grid (masses and v every 5 decades from 1e-30 to 1e30, mass ratios
+    1 to 1e60 including r_m and just above it, phi from 1e-30 to 1 including
+    phi_c and just below it) plus log-uniform random collisions over the
+    supported domain and uniform ones over the paper's.
+    """
+    mlo, mhi = MASS_LIMITS
+    vlo, vhi = VELOCITY_LIMITS
+    ratios = [1.0, 1.0 + 1e-9, 2.0, p.r_m, p.r_m * (1 + 1e-9), 1e3, 1e10, 1e30, 1e60]
+    phis = np.unique([PHI_MIN, 1e-15, 1e-3, 0.15, math.nextafter(p.phi_c, 0.0), p.phi_c, 0.64, 1.0])
+    grid = np.meshgrid(np.logspace(-30, 30, 13), ratios, np.logspace(-30, 30, 13), phis, phis, indexing="ij")
+    mp, ratio, v, phi1, phi2 = (g.ravel() for g in grid)
+    rng = np.random.default_rng(12)
+    n = n_random
+    r_mp = np.concatenate([10 ** rng.uniform(-30, 30, n), 10 ** rng.uniform(-12, 2, n)])
+    r_ratio = np.concatenate([10 ** rng.uniform(0, 60, n), 10 ** rng.uniform(0, 8, n)])
+    r_v = np.concatenate([10 ** rng.uniform(-30, 30, n), 10 ** rng.uniform(-4, 4, n)])
+    r_phi = [np.concatenate([10 ** rng.uniform(-30, 0, n), rng.uniform(0.01, 1.0, n)]) for _ in range(2)]
+    mp = np.clip(np.concatenate([mp, r_mp]), mlo, mhi)
+    mt = np.minimum(mp * np.concatenate([ratio, r_ratio]), mhi)
+    v = np.clip(np.concatenate([v, r_v]), vlo, vhi)
+    phi1, phi2 = (np.clip(np.concatenate([a, b]), PHI_MIN, 1.0) for a, b in zip((phi1, phi2), r_phi))
+    swap = rng.random(mp.size) < 0.5  # either body may come first
+    return np.where(swap, mt, mp), np.where(swap, mp, mt), v, phi1, phi2
+
+
+def check_collisions(p) -> None:
+    """outcome (and so classify) over :func:`collision_batch`: finite, valid and mass-conserving."""
+    m1, m2, v, phi1, phi2 = collision_batch(p)
+    with np.errstate(over="raise", divide="raise", invalid="raise"):
+        o = outcome(m1, m2, v, phi1, phi2, p)
+    c = o.classification
+    # every type is reached; with r_m = 1 only equal masses are similar-sized, and then
+    # the lower-phi body is the projectile (D16), so cp cannot occur
+    types = set(TYPES) - ({"cp"} if p.r_m == 1.0 else set())
+    assert {TYPES[k] for k in np.unique(c.ctype)} == types
+    assert np.all((c.label >= 0) & (c.label < len(LABELS)))
+    assert np.all(np.isfinite(c.p_label)) and np.all((c.p_label >= 0) & (c.p_label <= 1))
+    total = m1 + m2
+    present = {
+        "primary": np.ones(total.shape, dtype=bool),
+        "alternative": c.alt_label >= 0,
+        "breakup": (c.label == LABELS.index("B1")) | (c.alt_label == LABELS.index("B1")),
+    }
+    for name, where in present.items():
+        b = getattr(o, name)
+        for field in ("mass", "phi", "frag_mass", "frag_largest", "frag_phi", "mass_transferred", "mass_eroded", "target_mass_change"):
+            assert np.all(np.isfinite(getattr(b, field))), (name, field)
+        np.testing.assert_allclose(b.total_mass[where], total[where], rtol=1e-12, atol=0, err_msg=name)
+        assert np.all((b.phi > 0) & (b.phi <= 1)), name
+        # frag_phi of F1/F2 is a solid-volume mean computed as m / (rho0 V) without a clip
+        # (dustmap/model/products.py): for phi = 1 bodies and a rho0 that is not a power
+        # of 2 it rounds to a few ulp above 1 (test_fragment_phi_of_solid_bodies_is_one)
+        assert np.all((b.frag_phi > 0) & (b.frag_phi <= FRAG_PHI_MAX)), name
+        for field in ("mass", "frag_mass", "frag_largest", "mass_transferred", "mass_eroded"):
+            assert np.all(getattr(b, field) >= 0), (name, field)
+        assert np.all(b.frag_largest <= b.frag_mass * (1 + 1e-15)), name
+
+
+def map_settings(p, **kw) -> MapSettings:
+    """Map settings valid for ``p``: held-fixed phi on the right side of phi_c, ratios of r_m (D2)."""
+    return MapSettings(
+        resolution=24,
+        phi_porous=min(0.15, 0.5 * p.phi_c),
+        phi_compact=max(0.64, p.phi_c),
+        ratio_different=max(1e6, 10.0 * p.r_m),
+        **kw,
+    )
+
+
+def check_maps(p) -> None:
+    """compute_all on the paper's axes and on the whole supported domain: every pixel has a valid outcome."""
+    full = map_settings(p)
+    full = map_settings(p, m_range=(MASS_LIMITS[0], MASS_LIMITS[1] / full.ratio_different), v_range=VELOCITY_LIMITS)
+    for s in (map_settings(p), full):
+        with np.errstate(over="raise", divide="raise", invalid="raise"):
+            maps = compute_all(p, s)
+        assert sorted(maps) == sorted(TYPES)
+        for name, pm in maps.items():
+            assert pm.shape == (24, 24)
+            assert np.all((pm.label >= 0) & (pm.label < len(LABELS))), name
+            assert np.all((pm.alt >= -1) & (pm.alt < len(LABELS))), name
+            assert np.all(np.isfinite(pm.p_label) & (pm.p_label > 0) & (pm.p_label <= 1)), name
+            assert np.all((pm.growth >= 0) & (pm.growth <= 2)), name
+
+
+# --------------------------------------------------------------------------
+# the tests
+# --------------------------------------------------------------------------
+def test_every_parameter_is_swept_at_finite_range_ends():
+    names = {k for _, ov in CASES for k in ov}
+    assert names == set(PARAM_SPECS)
+    for spec in PARAMETERS:
+        if spec.kind != "choice":
+            lo, hi = range_ends(spec)
+            assert math.isfinite(lo) and math.isfinite(hi) and lo < hi, spec.name
+            assert spec.bounds[0] <= getattr(DEFAULT, spec.name) if spec.kind == "float" else True
+
+
+def test_ordered_pairs_leave_every_range_end_reachable():
+    # the smaller parameter's range ends below the larger's at both ends, so each end has a valid partner
+    for small, large in ORDERED_PAIRS:
+        (slo, shi), (llo, lhi) = range_ends(PARAM_SPECS[small]), range_ends(PARAM_SPECS[large])
+        assert slo < llo and shi < lhi, (small, large)
+        assert getattr(DEFAULT, small) < getattr(DEFAULT, large)
+
+
+@pytest.mark.parametrize("overrides", [ov for _, ov in CASES], ids=[i for i, _ in CASES])
+def test_model_computes_at_range_ends(overrides):
+    p = DEFAULT.replace(**overrides)
+    for key, value in overrides.items():
+        assert getattr(p, key) == value
+    check_collisions(p)
+    check_maps(p)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="products.py F1/F2 do not clip the fragments' solid-volume mean to 1 (out of the parameter "
+    "owner's scope; reported with issue 12): remove this marker when min(..., 1) is added there",
+)
+def test_fragment_phi_of_solid_bodies_is_one():
+    # two solid bodies (phi = 1) of silicate density fragment (cc, F1): the fragments are solid, phi = 1
+    # (today: 1.0000000000000002)
+    o = outcome(2e-3, 3e-3, 1000.0, 1.0, 1.0, DEFAULT.replace(rho0=3.0))
+    assert o.classification.label_names.item() == "F1"
+    assert o.primary.frag_phi <= 1.0
