@@ -168,13 +168,33 @@ def _build(raw: Mapping[str, Any], where: str):
     if missing:
         raise ParameterError(f"{where}: missing parameter key '{missing[0]}'")
     vals = {k: _validate_one(k, raw[k], where) for k in PARAM_SPECS}
-    # cross-key consistency
-    if len(vals["exp18_polygon_v"]) != len(vals["exp18_polygon_m"]):
-        raise ParameterError(f"{where}: exp18_polygon_v and exp18_polygon_m must have the same length")
+    # cross-key consistency (docs/model.md D23)
+    _check_polygon(vals["exp18_polygon_v"], vals["exp18_polygon_m"], where)
     for small, large in ORDERED_PAIRS:
         if not vals[small] < vals[large]:
-            raise ParameterError(f"{where}: parameter '{small}' must be smaller than '{large}'")
+            raise ParameterError(
+                f"{where}: parameter '{small}' must be smaller than '{large}', got {vals[small]:g} >= {vals[large]:g}"
+            )
     return Params(**vals, source=where)
+
+
+def _check_polygon(v: tuple, m: tuple, where: str) -> None:
+    """The Exp 18 vertices must pair up and span an area in (log10 v, log10 m), the plane of D18.
+
+    Vertices on one line would be no island at all: every light pC collision
+    left of the line would silently become "below the polygon" (B1).
+    """
+    if len(v) != len(m):
+        raise ParameterError(f"{where}: exp18_polygon_v and exp18_polygon_m must have the same length")
+    x = [math.log10(a) - math.log10(v[0]) for a in v]
+    y = [math.log10(b) - math.log10(m[0]) for b in m]
+    span = (max(x) - min(x)) * (max(y) - min(y))
+    cross = max(abs(x[i] * y[j] - x[j] * y[i]) for i in range(len(x)) for j in range(i))
+    if not cross > 1e-9 * span:
+        raise ParameterError(
+            f"{where}: the Exp 18 polygon (exp18_polygon_v, exp18_polygon_m) has all vertices on one line "
+            "in log10 v - log10 m; it needs an area"
+        )
 
 
 def _check_units(raw: Mapping[str, Any], where: str) -> None:

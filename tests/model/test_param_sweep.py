@@ -33,14 +33,16 @@ value just outside a range is a one-line error naming the parameter and range.
 
 from __future__ import annotations
 
+import json
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from dustmap import LABELS, TYPES, load_params, outcome
+from dustmap import LABELS, TYPES, classify, load_params, outcome
 from dustmap.cli import main
 from dustmap.maps import MapSettings, compute_all
 from dustmap.model.classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
@@ -215,7 +217,6 @@ def test_every_parameter_is_swept_at_finite_range_ends():
         if spec.kind != "choice":
             lo, hi = range_ends(spec)
             assert math.isfinite(lo) and math.isfinite(hi) and lo < hi, spec.name
-            assert spec.bounds[0] <= getattr(DEFAULT, spec.name) if spec.kind == "float" else True
 
 
 def test_ordered_pairs_leave_every_range_end_reachable():
@@ -226,6 +227,24 @@ def test_ordered_pairs_leave_every_range_end_reachable():
         assert getattr(DEFAULT, small) < getattr(DEFAULT, large)
 
 
+def _documented_ranges() -> dict[str, tuple]:
+    """name -> bounds from the table of docs/model.md, "Accepted parameter ranges"."""
+    text = (Path(__file__).resolve().parents[2] / "docs" / "model.md").read_text(encoding="utf-8")
+    section = text.split("## 8. Accepted parameter ranges", 1)[1]
+    out = {}
+    for line in section.splitlines():
+        row = re.match(r"\| (`\w+`(?:, `\w+`)*) \| ([\[(])(\S+), (\S+?)([\])])", line)
+        if row:
+            names, lb, lo, hi, rb = row.groups()
+            for name in re.findall(r"`(\w+)`", names):
+                out[name] = (float(lo), float(hi), lb == "[", rb == "]")
+    return out
+
+
+def test_documented_ranges_are_the_declared_ones():
+    assert _documented_ranges() == {s.name: s.bounds for s in PARAMETERS if s.kind != "choice"}
+
+
 @pytest.mark.parametrize("overrides", [ov for _, ov in CASES], ids=[i for i, _ in CASES])
 def test_model_computes_at_range_ends(overrides):
     p = DEFAULT.replace(**overrides)
@@ -233,6 +252,127 @@ def test_model_computes_at_range_ends(overrides):
         assert getattr(p, key) == value
     check_collisions(p)
     check_maps(p)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_model_computes_with_every_parameter_at_a_range_end(seed):
+    # interactions: every float parameter at once at a random end of its range
+    # (ordered pairs sorted into order), and the polygon at one of its variants
+    rng = np.random.default_rng(seed)
+    ov = {s.name: range_ends(s)[rng.integers(2)] for s in PARAMETERS if s.kind == "float"}
+    for small, large in ORDERED_PAIRS:
+        if not ov[small] < ov[large]:
+            ov[small], ov[large] = range_ends(PARAM_SPECS[small])[0], range_ends(PARAM_SPECS[large])[1]
+    polygon = list(POLYGONS.values())[seed % len(POLYGONS)]
+    ov["exp18_polygon_v"], ov["exp18_polygon_m"] = polygon
+    p = DEFAULT.replace(**ov)
+    check_collisions(p)
+    check_maps(p)
+
+
+def _outside(spec):
+    """(end, value) pairs just outside each end of a range: the end itself if open, else the next float."""
+    lo, hi, lo_inc, hi_inc = spec.bounds
+    return [
+        ("min", math.nextafter(lo, -math.inf) if lo_inc else lo),
+        ("max", math.nextafter(hi, math.inf) if hi_inc else hi),
+    ]
+
+
+_RANGE_MESSAGE = re.compile(r"--set: parameter '(\w+)' must lie in ([\[(])(\S+), (\S+)([\])]), got (\S+)")
+
+
+@pytest.mark.parametrize("spec", [s for s in PARAMETERS if s.kind != "choice"], ids=lambda s: s.name)
+def test_value_just_outside_a_range_is_a_one_line_error(spec):
+    default = getattr(DEFAULT, spec.name)
+    for end, value in _outside(spec):
+        bad = value if spec.kind == "float" else (value,) + tuple(default[1:])
+        with pytest.raises(ParameterError) as exc:
+            load_params(overrides={spec.name: bad})
+        text = str(exc.value)
+        match = _RANGE_MESSAGE.fullmatch(text)
+        assert match, text
+        name, lb, lo, hi, rb, _ = match.groups()
+        assert name == spec.name
+        assert (float(lo), float(hi)) == pytest.approx(spec.bounds[:2], rel=1e-5)
+        assert (lb == "[", rb == "]") == spec.bounds[2:]
+
+
+_LINE = {"exp18_polygon_v": [10.0, 100.0, 1000.0], "exp18_polygon_m": [1e-9, 1e-8, 1e-7]}
+_FLAT = {"exp18_polygon_v": [10.0, 100.0, 1000.0], "exp18_polygon_m": [1e-8, 1e-8, 1e-8]}
+_TRIANGLE = {"exp18_polygon_v": [10.0, 100.0, 1000.0], "exp18_polygon_m": [1e-9, 1e-8, 1e-6]}
+
+
+@pytest.mark.parametrize(
+    "bad, message, good",
+    [
+        ({"phi_1": 0.6}, "parameter 'phi_1' must be smaller than 'phi_2', got 0.6 >= 0.58", {"phi_1": 0.57}),
+        ({"phi_2": 0.12}, "parameter 'phi_1' must be smaller than 'phi_2', got 0.12 >= 0.12", {"phi_2": 0.13}),
+        (
+            {"pP_s2_mass_max": 0.1},
+            "parameter 'pP_s2_mass_max' must be smaller than 'pP_b2_mass_min', got 0.1 >= 0.1",
+            {"pP_s2_mass_max": 0.099},
+        ),
+        ({"exp18_polygon_v": [1.0, 2.0, 3.0]}, "exp18_polygon_v and exp18_polygon_m must have the same length", _TRIANGLE),
+        (_LINE, "has all vertices on one line", _TRIANGLE),
+        (_FLAT, "has all vertices on one line", _TRIANGLE),
+    ],
+)
+def test_cross_key_errors_are_one_line(bad, message, good):
+    with pytest.raises(ParameterError) as exc:
+        load_params(overrides=bad)
+    assert message in str(exc.value) and "\n" not in str(exc.value)
+    p = load_params(overrides=good)  # a valid neighbour is accepted
+    assert {k: getattr(p, k) for k in good} == {k: tuple(v) if isinstance(v, list) else v for k, v in good.items()}
+
+
+# --------------------------------------------------------------------------
+# the command line at range ends
+# --------------------------------------------------------------------------
+def _cli(*args):
+    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+
+
+def _numbers(tree):
+    """Every number in a JSON tree."""
+    if isinstance(tree, dict):
+        return [x for v in tree.values() for x in _numbers(v)]
+    if isinstance(tree, list):
+        return [x for v in tree for x in _numbers(v)]
+    return [tree] if isinstance(tree, (int, float)) and not isinstance(tree, bool) else []
+
+
+CLI_COLLISIONS = [(1e-3, 1e-3, 10.0, 0.15, 0.15), (5.15e-8, 8.96e-7, 59.5, 0.3, 0.8), (2.6e-12, 3.8e-6, 3502.0, 0.64, 0.3)]
+CLI_EXTREMES = [("epsilon", "min"), ("v_frag", "max"), ("nu_index", "min"), ("E_min", "max")]
+
+
+@pytest.mark.parametrize("key, end", CLI_EXTREMES)
+def test_cli_computes_at_range_ends(key, end, tmp_path):
+    lo, hi = range_ends(PARAM_SPECS[key])
+    value = lo if end == "min" else hi
+    p = DEFAULT.replace(**{key: value})
+    for args in CLI_COLLISIONS:
+        lib = classify(*args, p).outcomes()
+        for cmd in ("classify", "outcome"):
+            r = _cli(cmd, *args, "--set", f"{key}={value!r}", "--format", "json")
+            assert r.exit_code == 0, r.output
+            d = json.loads(r.output)
+            assert [(o["label"], o["probability"]) for o in d["outcomes"]] == [(o["label"], o["probability"]) for o in lib]
+            assert all(math.isfinite(x) for x in _numbers(d))
+    out = tmp_path / "map.png"
+    r = _cli("map", "--all", "--set", f"{key}={value!r}", "--resolution", 24, "--dpi", 20, "-o", out)
+    assert r.exit_code == 0, r.output
+    assert out.stat().st_size > 0
+
+
+def test_cli_value_just_outside_a_range_is_a_one_line_error():
+    for cmd in (("classify", *CLI_COLLISIONS[0]), ("outcome", *CLI_COLLISIONS[0]), ("map", "--panel", "pp")):
+        r = _cli(*cmd, "--set", "epsilon=0.000999")
+        assert r.exit_code == 1
+        assert r.output == "Error: --set: parameter 'epsilon' must lie in [0.001, 1], got 0.000999\n"
+    r = _cli("classify", *CLI_COLLISIONS[0], "--set", "phi_2=0.1")
+    assert r.exit_code == 1
+    assert r.output.count("\n") == 1 and "parameter 'phi_1' must be smaller than 'phi_2', got 0.12 >= 0.1" in r.output
 
 
 @pytest.mark.xfail(
