@@ -3,7 +3,9 @@
 :class:`dustmap.model.params.Params` (the immutable parameter set), its
 validation, the unit check of parameter files, ``dustmap params`` and the
 ``--set`` completion are all generated from :data:`PARAMETERS`.  Adding a
-parameter is one line here plus its value in every shipped set
+parameter is one line here, with the finite range the model computes in
+(docs/model.md, "Accepted parameter ranges"; swept by
+tests/model/test_param_sweep.py), plus its value in every shipped set
 (``configs/*.yaml``); see docs/architecture.md, "add a parameter".
 """
 
@@ -129,7 +131,9 @@ PARAMETERS: tuple[ParamSpec, ...] = (
 #: name -> ParamSpec.
 PARAM_SPECS: dict[str, ParamSpec] = {s.name: s for s in PARAMETERS}
 
-#: (smaller, larger): pairs of parameters whose values must be strictly ordered.
+#: (smaller, larger): pairs of parameters whose values must be strictly ordered
+#: (checked by :mod:`dustmap.model.params`); each range of a pair is open at the
+#: end its partner's range closes, so every accepted value has a valid partner.
 ORDERED_PAIRS: tuple[tuple[str, str], ...] = (
     ("phi_1", "phi_2"),  # Eq. guettler_compr_curve rises from phi_1 to phi_2
     ("pP_s2_mass_max", "pP_b2_mass_min"),  # the striped pP band; P_stick divides by log10 of their ratio

@@ -124,8 +124,9 @@ def collision_batch(p, n_random: int = 20_000):
 
     A log grid (masses and v every 5 decades from 1e-30 to 1e30, mass ratios
     1 to 1e60 including r_m and just above it, phi from 1e-30 to 1 including
-    phi_c and just below it) plus log-uniform random collisions over the
-    supported domain and uniform ones over the paper's.
+    phi_c and just below it) plus random collisions, log-uniform over the
+    supported domain and over the paper's (1e-12..1e2 g, ratios to 1e8,
+    1e-4..1e4 cm/s, phi uniform in 0.01..1).  Either body may come first.
     """
     mlo, mhi = MASS_LIMITS
     vlo, vhi = VELOCITY_LIMITS
@@ -143,7 +144,7 @@ def collision_batch(p, n_random: int = 20_000):
     mt = np.minimum(mp * np.concatenate([ratio, r_ratio]), mhi)
     v = np.clip(np.concatenate([v, r_v]), vlo, vhi)
     phi1, phi2 = (np.clip(np.concatenate([a, b]), PHI_MIN, 1.0) for a, b in zip((phi1, phi2), r_phi))
-    swap = rng.random(mp.size) < 0.5  # either body may come first
+    swap = rng.random(mp.size) < 0.5
     return np.where(swap, mt, mp), np.where(swap, mp, mt), v, phi1, phi2
 
 
