@@ -234,7 +234,7 @@ def products_f1(out, i, b: Bodies, p, breakup=False) -> None:
     total = b.mp[i] + b.mt[i]
     out["frag_mass"][i] = total
     out["frag_largest"][i] = np.minimum(0.5 * ph.mu_agag(b.v[i], p) * total, total)
-    out["frag_phi"][i] = total / (p.rho0 * (b.vol_p[i] + b.vol_t[i]))
+    out["frag_phi"][i] = np.minimum(total / (p.rho0 * (b.vol_p[i] + b.vol_t[i])), 1.0)  # solid bodies: 1 within rounding
     out["target_mass_change"][i] = out["frag_largest"][i] - b.mt[i]
 
 
@@ -256,7 +256,8 @@ def products_f2(out, i, b: Bodies, p, breakup=False) -> None:
     out["frag_mass"][i] = frag
     out["frag_largest"][i] = np.minimum(ph.mu_exp(v, p) * mp, frag)
     vol_ej = dm / (p.rho0 * phit) + m_in / (p.rho0 * phip)
-    out["frag_phi"][i] = np.where(frag > 0, frag / (p.rho0 * np.where(vol_ej > 0, vol_ej, 1.0)), phit)
+    ejecta_phi = np.minimum(frag / (p.rho0 * np.where(vol_ej > 0, vol_ej, 1.0)), 1.0)  # 1 within rounding for solid bodies
+    out["frag_phi"][i] = np.where(frag > 0, ejecta_phi, phit)
     out["mass_eroded"][i] = dm
     out["target_mass_change"][i] = -dm
 

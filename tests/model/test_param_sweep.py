@@ -50,10 +50,6 @@ from dustmap.model.parameters import ORDERED_PAIRS, PARAM_SPECS, PARAMETERS
 from dustmap.model.params import ParameterError
 
 DEFAULT = load_params()
-#: Largest frag_phi accepted: 1 plus the rounding of the five operations of
-#: m / (rho0 (m_p / (rho0 phi_p) + m_t / (rho0 phi_t))).
-FRAG_PHI_MAX = 1.0 + 5 * np.finfo(float).eps
-
 #: Valid Exp 18 polygons other than the default, (velocities [cm/s], masses [g]).
 POLYGONS = {
     "triangle": ((30.0, 300.0, 100.0), (1e-9, 1e-9, 1e-5)),
@@ -172,10 +168,7 @@ def check_collisions(p) -> None:
             assert np.all(np.isfinite(getattr(b, field))), (name, field)
         np.testing.assert_allclose(b.total_mass[where], total[where], rtol=1e-12, atol=0, err_msg=name)
         assert np.all((b.phi > 0) & (b.phi <= 1)), name
-        # frag_phi of F1/F2 is a solid-volume mean computed as m / (rho0 V) without a clip
-        # (dustmap/model/products.py): for phi = 1 bodies and a rho0 that is not a power
-        # of 2 it rounds to a few ulp above 1 (test_fragment_phi_of_solid_bodies_is_one)
-        assert np.all((b.frag_phi > 0) & (b.frag_phi <= FRAG_PHI_MAX)), name
+        assert np.all((b.frag_phi > 0) & (b.frag_phi <= 1)), name
         for field in ("mass", "frag_mass", "frag_largest", "mass_transferred", "mass_eroded"):
             assert np.all(getattr(b, field) >= 0), (name, field)
         assert np.all(b.frag_largest <= b.frag_mass * (1 + 1e-15)), name
@@ -376,14 +369,9 @@ def test_cli_value_just_outside_a_range_is_a_one_line_error():
     assert r.output.count("\n") == 1 and "parameter 'phi_1' must be smaller than 'phi_2', got 0.12 >= 0.1" in r.output
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="products.py F1/F2 do not clip the fragments' solid-volume mean to 1 (out of the parameter "
-    "owner's scope; reported with issue 12): remove this marker when min(..., 1) is added there",
-)
 def test_fragment_phi_of_solid_bodies_is_one():
     # two solid bodies (phi = 1) of silicate density fragment (cc, F1): the fragments are solid, phi = 1
-    # (today: 1.0000000000000002)
+    # (the solid-volume mean was 1.0000000000000002 before the clip in products_f1 / products_f2)
     o = outcome(2e-3, 3e-3, 1000.0, 1.0, 1.0, DEFAULT.replace(rho0=3.0))
     assert o.classification.label_names.item() == "F1"
     assert o.primary.frag_phi <= 1.0
