@@ -11,7 +11,7 @@ from typing import Iterator
 import numpy as np
 
 from .batch import DEFAULT_CHUNK, REQUIRED, BatchInputError, BatchReader, Chunk
-from .yamlfile import parse_number, short
+from .yamlfile import clip, parse_number, short
 
 __all__ = ["CsvReader", "MAX_LINE_CHARS", "CHUNK_CHARS"]
 
@@ -130,7 +130,7 @@ class CsvReader(BatchReader):
         names = [h.strip().lower() for h in header]
         missing = [c for c in REQUIRED if c not in names]
         if missing:
-            found = short(", ".join(h.strip() for h in header) or "(none)", 200)
+            found = clip(", ".join(h.strip() for h in header) or "(none)", 200)
             raise self._err(
                 f"missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} in the header (found: {found})"
             )

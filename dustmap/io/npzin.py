@@ -9,7 +9,7 @@ from typing import Iterator
 import numpy as np
 
 from .batch import DEFAULT_CHUNK, REQUIRED, BatchInputError, BatchReader, Chunk
-from .yamlfile import short
+from .yamlfile import clip, short
 
 __all__ = ["NpzReader"]
 
@@ -44,7 +44,7 @@ class NpzReader(BatchReader):
             members = {n[:-4]: n for n in zf.namelist() if n.endswith(".npy")}
             missing = [c for c in self.names if c not in members]
             if missing:
-                found = short(", ".join(sorted(members)) or "(none)", 200)
+                found = clip(", ".join(sorted(members)) or "(none)", 200)
                 raise self._err(f"missing array{'s' if len(missing) > 1 else ''} {', '.join(missing)} (found: {found})")
             dtypes, n = [], None
             for name in self.names:

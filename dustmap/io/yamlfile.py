@@ -35,6 +35,7 @@ __all__ = [
     "MAX_QUOTE",
     "parse_number",
     "short",
+    "clip",
     "safe_yaml_load",
     "yaml_error_text",
     "read_yaml_file",
@@ -59,6 +60,11 @@ def parse_number(text: str) -> float | None:
     """
     s = text.strip()
     return float(s) if FLOAT_RE.match(s) else None
+
+
+def clip(text: str, limit: int = MAX_QUOTE) -> str:
+    """``text`` cut to ``limit`` characters with "..." (for one-line error messages)."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def short(value: Any, limit: int = MAX_QUOTE) -> str:
