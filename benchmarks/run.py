@@ -46,6 +46,7 @@ import dustmap  # noqa: E402
 
 from benchmarks import (  # noqa: E402
     accuracy,
+    bench_batch,
     bench_classify,
     bench_maps,
     bench_memory,
@@ -73,6 +74,8 @@ FULL = {
     "startup_repeats": 7,
     "batch_sizes": [1, 3, 10, 30, 100, 300, 1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000, 3_000_000, 10_000_000],
     "outcome_batch_max": 1_000_000,
+    "n_batch": 1_000_000,
+    "batch_repeats": 3,
     "acc": {
         "panels": None,  # all eight
         "raster": (64, 128, 256, 512, 1024, 2048, 4096),
@@ -95,6 +98,8 @@ QUICK = {
     "startup_repeats": 1,
     "batch_sizes": [1, 100, 10_000, 200_000],
     "outcome_batch_max": 10_000,
+    "n_batch": 50_000,
+    "batch_repeats": 1,
     "acc": {
         "panels": ("pP", "pC"),
         "raster": (32, 64, 128),
@@ -126,6 +131,7 @@ STEPS = (
     ("oracle", bench_classify.run_oracle),
     ("outcome", bench_outcome.run),
     ("memory", bench_memory.run),
+    ("batch_formats", bench_batch.run),
     ("panels", bench_maps.run_panels),
     ("map_all", bench_maps.run_map_all),
     ("startup", startup.run),
@@ -143,6 +149,10 @@ TARGETS = {
     "peak_memory_batch": (1024.0, "max", "MiB", "peak RSS of a chunked 1e7-collision batch run", lambda r: r["memory"]["cli_batch_peak_mib"]),
     "panel_2000": (0.1, "max", "s", "one panel at 2000 x 2000 (slowest of the eight)", lambda r: r["panels"]["slowest_median_s"]),
     "map_all_png": (3.0, "max", "s", "`dustmap map --all` to PNG, wall incl. start-up", lambda r: r["map_all"]["median_s"]),
+    "batch_npz": (0.6, "min", "x", "CLI batch .npz output / library classify, same rows, start-up excluded", lambda r: r["batch_formats"]["formats"]["npz"]["ratio"]),
+    "batch_csv": (0.1, "min", "x", "CLI batch CSV output / library classify", lambda r: r["batch_formats"]["formats"]["csv"]["ratio"]),
+    "batch_csv_no_echo": (0.25, "min", "x", "CLI batch CSV output without the input echo / library classify", lambda r: r["batch_formats"]["formats"]["csv --no-echo"]["ratio"]),
+    "batch_jsonl": (0.1, "min", "x", "CLI batch JSON lines output / library classify", lambda r: r["batch_formats"]["formats"]["jsonl"]["ratio"]),
     "startup_ratio": (1.5, "max", "x", "CLI start-up / `python -c \"import numpy, click, yaml, rich\"` (worst case)", lambda r: r["startup"]["worst_ratio"]),
 }
 

@@ -21,51 +21,32 @@ import zlib
 
 import numpy as np
 
-__all__ = ["NpzStream", "crc32_combine"]
+__all__ = ["NpzStream"]
 
 _NPY_HEADER = 128  # bytes of the fixed-size .npy v1.0 header (a multiple of 64)
 _DOS_DATE = (0 << 9) | (1 << 5) | 1  # 1980-01-01, 00:00: reproducible archives
 
 
 # --------------------------------------------------------------------------
-# CRC-32 of a concatenation from the CRCs of its parts (zlib's crc32_combine)
+# CRC-32: zero runs, and a member's CRC when its header changes
 # --------------------------------------------------------------------------
-def _gf2_times(mat, vec):
-    out = 0
-    i = 0
-    while vec:
-        if vec & 1:
-            out ^= mat[i]
-        vec >>= 1
-        i += 1
-    return out
+def _crc_zeros(crc: int, count: int) -> int:
+    """CRC-32 continued over ``count`` zero bytes (at zlib's speed, in 1 MiB blocks)."""
+    block = bytes(min(count, 1 << 20))
+    while count > len(block):
+        crc = zlib.crc32(block, crc)
+        count -= len(block)
+    return zlib.crc32(bytes(count), crc)
 
 
-def _gf2_square(mat):
-    return [_gf2_times(mat, mat[n]) for n in range(32)]
+def _replace_header_crc(crc: int, old: bytes, new: bytes, tail: int) -> int:
+    """CRC-32 of ``new + D`` from ``crc = crc32(old + D)``, ``len(old) == len(new)``, ``len(D) == tail``.
 
-
-def crc32_combine(crc1: int, crc2: int, len2: int) -> int:
-    """CRC-32 of ``A + B`` from ``crc1 = crc32(A)``, ``crc2 = crc32(B)`` and ``len2 = len(B)``."""
-    if len2 <= 0:
-        return crc1
-    odd = [0xEDB88320] + [1 << n for n in range(31)]  # operator for one zero bit
-    even = _gf2_square(odd)  # two zero bits
-    odd = _gf2_square(even)  # four zero bits
-    while True:
-        even = _gf2_square(odd)  # first pass: one zero byte
-        if len2 & 1:
-            crc1 = _gf2_times(even, crc1)
-        len2 >>= 1
-        if not len2:
-            break
-        odd = _gf2_square(even)
-        if len2 & 1:
-            crc1 = _gf2_times(odd, crc1)
-        len2 >>= 1
-        if not len2:
-            break
-    return crc1 ^ crc2
+    CRC-32 is affine: for equal-length messages crc(x ^ y ^ z) = crc(x) ^ crc(y) ^ crc(z);
+    with x = old + D, y = (old ^ new) + zeros, z = zeros.
+    """
+    delta = bytes(a ^ b for a, b in zip(old, new))
+    return crc ^ _crc_zeros(zlib.crc32(delta), tail) ^ _crc_zeros(0, len(old) + tail)
 
 
 def _npy_header(dtype: np.dtype, n: int) -> bytes:
@@ -124,7 +105,9 @@ class NpzStream:
             self.members.append((key, dtype, offset, data))
             offset = data + self.capacity * dtype.itemsize
         self.end = offset
-        self.crc = [0] * len(self.members)
+        # each member's CRC is streamed from its header as if the capacity were filled exactly
+        # (the usual case: an .npz input has a known length); close() corrects it otherwise
+        self.crc = [zlib.crc32(_npy_header(m[1], self.capacity)) for m in self.members]
         self.index = {m[0][:-4].decode(): k for k, m in enumerate(self.members)}
 
     def append(self, arrays) -> None:
@@ -147,14 +130,15 @@ class NpzStream:
         central = []
         for j, (key, dtype, local, data) in enumerate(self.members):
             header = _npy_header(dtype, self.n)
+            length = self.capacity * dtype.itemsize
             pad = (self.capacity - self.n) * dtype.itemsize
             crc = self.crc[j]
             if pad:
                 crc = _crc_zeros(crc, pad)
-                self.fh.seek(data + self.capacity * dtype.itemsize - 1)
+                self.fh.seek(data + length - 1)
                 self.fh.write(b"\0")  # the member's last byte: the zero padding exists on disk
-            crc = crc32_combine(zlib.crc32(header), crc, self.capacity * dtype.itemsize)
-            size = _NPY_HEADER + self.capacity * dtype.itemsize
+                crc = _replace_header_crc(crc, _npy_header(dtype, self.capacity), header, length)
+            size = _NPY_HEADER + length
             self.fh.seek(local)
             self.fh.write(_local_header(key, crc, size) + header)
             central.append(_central_header(key, crc, size, local))
@@ -179,12 +163,3 @@ class NpzStream:
         self.fh.write(struct.pack("<IIQI", 0x07064B50, 0, z64, 1))
         self.fh.write(struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, min(n, 0xFFFF), min(n, 0xFFFF), 0xFFFFFFFF, 0xFFFFFFFF, 0))
         self.fh.truncate()
-
-
-def _crc_zeros(crc: int, count: int) -> int:
-    """CRC-32 continued over ``count`` zero bytes."""
-    block = bytes(min(count, 1 << 20))
-    while count > len(block):
-        crc = zlib.crc32(block, crc)
-        count -= len(block)
-    return zlib.crc32(bytes(count), crc)

@@ -16,7 +16,7 @@ from dustmap.io.batch import Chunk
 from dustmap.io.columns import LEGENDS, OUTCOME_COLUMNS, PRODUCT_FIELDS
 from dustmap.io.jsonlines import classification_lines
 from dustmap.io.meta import meta, meta_json
-from dustmap.io.npzstream import NpzStream, crc32_combine
+from dustmap.io.npzstream import NpzStream, _replace_header_crc
 from dustmap.io.records import classification_records
 from dustmap.io.textfmt import float_texts
 from dustmap.io.writers import BatchSpec
@@ -70,11 +70,11 @@ def test_outcome_columns_follow_the_reported_order(params):
     assert cols["label"].legend == LEGENDS["label"] and len(OUTCOME_COLUMNS) == 10 + 3 * len(PRODUCT_FIELDS)
 
 
-def test_crc32_combine():
+def test_crc_of_a_member_whose_header_changes():
     rng = np.random.default_rng(4)
     for _ in range(30):
-        a, b = rng.bytes(int(rng.integers(0, 500))), rng.bytes(int(rng.integers(0, 5000)))
-        assert crc32_combine(zlib.crc32(a), zlib.crc32(b), len(b)) == zlib.crc32(a + b)
+        old, new, data = rng.bytes(128), rng.bytes(128), rng.bytes(int(rng.integers(0, 5000)))
+        assert _replace_header_crc(zlib.crc32(old + data), old, new, len(data)) == zlib.crc32(new + data)
 
 
 @pytest.mark.parametrize("capacity_extra", [0, 17])
