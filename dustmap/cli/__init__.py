@@ -45,6 +45,26 @@ class _LazyGroup(click.Group):
                 click.echo("Terminated", err=True)
                 ctx.exit(143)
 
+    def make_context(self, info_name, args, parent=None, **extra):
+        """Usage errors of the group itself (unknown command or option) as one ``Error:`` line."""
+        from .common import OneLineUsageError
+
+        no_args = getattr(click.exceptions, "NoArgsIsHelpError", ())
+        try:
+            return super().make_context(info_name, args, parent=parent, **extra)
+        except no_args:
+            raise
+        except click.UsageError as exc:
+            raise OneLineUsageError(exc.format_message()) from None
+
+    def resolve_command(self, ctx, args):
+        from .common import OneLineUsageError
+
+        try:
+            return super().resolve_command(ctx, args)
+        except click.UsageError as exc:
+            raise OneLineUsageError(exc.format_message()) from None
+
     def list_commands(self, ctx):
         return sorted(set(super().list_commands(ctx)) | set(self._lazy))
 

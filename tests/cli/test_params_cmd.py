@@ -48,3 +48,11 @@ def test_bad_set_options_one_line():
     for args in (("params", "--list", "--set", "epsilon=1"), ("params", "--params", "nope_set"), ("params", "--set", "bogus=1")):
         r = run(*args)
         assert r.exit_code != 0 and r.output.startswith("Error: ") and r.output.count("\n") == 1, (args, r.output)
+
+
+def test_group_usage_errors_are_one_line():
+    for args in (("foo",), ("--bogus",), ("classify", "--bogus")):
+        r = run(*args)
+        assert r.exit_code == 2 and r.output.startswith("Error: ") and r.output.count("\n") == 1, (args, r.output)
+    r = run()
+    assert "Commands:" in r.output and "check" in r.output  # no arguments: the help
