@@ -9,9 +9,13 @@ are numbered D1... in ``docs/model.md``.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from . import xmath as xm
 from .params import Params
+from .polygon import exp18_count, exp18_edge_crossings, exp18_polygon_crossings, exp18_vertices
 
 __all__ = [
     "radius",
@@ -45,9 +49,14 @@ __all__ = [
     "s3_new_volume_compact",
     "s3_new_volume_porous",
     "exp18_polygon_crossings",
+    "exp18_vertices",
+    "exp18_edge_crossings",
+    "exp18_count",
 ]
 
-_FOUR_THIRDS_PI = 4.0 / 3.0 * np.pi
+_FOUR_THIRDS_PI = 4.0 / 3.0 * math.pi
+_TINY = float(np.finfo(float).tiny)
+_LN10 = float(np.log(10.0))  # numpy's value, as before (the constant of Eq. compr_curve_power_law)
 
 
 # --------------------------------------------------------------------------
@@ -55,25 +64,25 @@ _FOUR_THIRDS_PI = 4.0 / 3.0 * np.pi
 # --------------------------------------------------------------------------
 def radius(m, phi, p: Params):
     """Aggregate radius a = (3 m / (4 pi rho0 phi))^(1/3) [cm]."""
-    return np.cbrt(np.asarray(m, dtype=float) / (_FOUR_THIRDS_PI * p.rho0 * np.asarray(phi, dtype=float)))
+    return xm.cbrt(xm.asarray(m) / (_FOUR_THIRDS_PI * p.rho0 * xm.asarray(phi)))
 
 
 def volume(m, phi, p: Params):
     """Aggregate volume V = m / (rho0 phi) [cm^3]."""
-    return np.asarray(m, dtype=float) / (p.rho0 * np.asarray(phi, dtype=float))
+    return xm.asarray(m) / (p.rho0 * xm.asarray(phi))
 
 
 def reduced_mass(mp, mt):
     """Reduced mass m_mu = m_p m_t / (m_p + m_t) [g] (Eq. S1_threshold), overflow-safe."""
-    mp = np.asarray(mp, dtype=float)
-    mt = np.asarray(mt, dtype=float)
+    mp = xm.asarray(mp)
+    mt = xm.asarray(mt)
     return mp / (1.0 + mp / mt)
 
 
 def reduced_radius(ap, at):
     """Reduced radius a_mu = a_p a_t / (a_p + a_t) [cm] (Eq. S2_threshold)."""
-    ap = np.asarray(ap, dtype=float)
-    at = np.asarray(at, dtype=float)
+    ap = xm.asarray(ap)
+    at = xm.asarray(at)
     return ap / (1.0 + ap / at)
 
 
@@ -86,19 +95,19 @@ def v_s1(m_mu, p: Params):
     v_S1 = sqrt(5 pi a0 F_roll / m_mu): 1/2 m_mu v^2 <= 5 E_roll with
     E_roll = pi/2 a0 F_roll.  S1 holds for v <= v_S1.
     """
-    return np.sqrt(p.s1_energy_factor * np.pi * p.a0 * p.F_roll / np.asarray(m_mu, dtype=float))
+    return xm.sqrt(p.s1_energy_factor * np.pi * p.a0 * p.F_roll / xm.asarray(m_mu))
 
 
 def s2_phi(phi_p, phi_t, p: Params):
     """The filling factor entering E_cont of Eq. S2_threshold (decision D3)."""
     rule = p.s2_phi
     if rule == "min":
-        return np.minimum(phi_p, phi_t)
+        return xm.minimum(phi_p, phi_t)
     if rule == "projectile":
-        return np.asarray(phi_p, dtype=float)
+        return xm.asarray(phi_p)
     if rule == "target":
-        return np.asarray(phi_t, dtype=float)
-    return 0.5 * (np.asarray(phi_p, dtype=float) + np.asarray(phi_t, dtype=float))
+        return xm.asarray(phi_t)
+    return 0.5 * (xm.asarray(phi_p) + xm.asarray(phi_t))
 
 
 def hertz_factor(m_mu, a_mu, p: Params):
@@ -106,9 +115,9 @@ def hertz_factor(m_mu, a_mu, p: Params):
 
     s0 = [(15/32) m_mu a_mu^2 v^2 / G]^(1/5) is the Hertzian contact radius.
     """
-    m_mu = np.asarray(m_mu, dtype=float)
-    a_mu = np.asarray(a_mu, dtype=float)
-    return np.cbrt((15.0 / 32.0) * m_mu * a_mu * a_mu / p.G)
+    m_mu = xm.asarray(m_mu)
+    a_mu = xm.asarray(a_mu)
+    return xm.cbrt((15.0 / 32.0) * m_mu * a_mu * a_mu / p.G)
 
 
 def v_s2(m_mu, a_mu, phi, p: Params, hertz=None):
@@ -119,11 +128,11 @@ def v_s2(m_mu, a_mu, phi, p: Params, hertz=None):
     the Hertzian contact radius s0.  S2 needs v <= v_S2.  ``hertz`` may pass
     a precomputed :func:`hertz_factor`.
     """
-    m_mu = np.asarray(m_mu, dtype=float)
-    phi23 = np.cbrt(np.asarray(phi, dtype=float))
+    m_mu = xm.asarray(m_mu)
+    phi23 = xm.cbrt(xm.asarray(phi))
     inner = (2.0 * p.E0 / (p.a0**2 * p.epsilon**2)) * (phi23 * phi23) / m_mu
     h = hertz_factor(m_mu, a_mu, p) if hertz is None else hertz
-    return h * inner ** (5.0 / 6.0)
+    return h * xm.power(inner, 5.0 / 6.0)
 
 
 def v_centrifugal(m_mu, a_mu, p: Params, hertz=None):
@@ -132,10 +141,10 @@ def v_centrifugal(m_mu, a_mu, p: Params, hertz=None):
     v_cent = [(15/32) m_mu a_mu^2 / G]^(1/3) [2 pi T a_mu / (m_mu eps^2)]^(5/6);
     S2 needs v < v_cent.  ``hertz`` may pass a precomputed :func:`hertz_factor`.
     """
-    m_mu = np.asarray(m_mu, dtype=float)
-    inner = (2.0 * np.pi * p.T / p.epsilon**2) * np.asarray(a_mu, dtype=float) / m_mu
+    m_mu = xm.asarray(m_mu)
+    inner = (2.0 * np.pi * p.T / p.epsilon**2) * xm.asarray(a_mu) / m_mu
     h = hertz_factor(m_mu, a_mu, p) if hertz is None else hertz
-    return h * inner ** (5.0 / 6.0)
+    return h * xm.power(inner, 5.0 / 6.0)
 
 
 def v_s3_compact(phi_p, p: Params):
@@ -144,7 +153,7 @@ def v_s3_compact(phi_p, p: Params):
     v_S3 = (4/3 gamma rho0 phi_p)^(-1), from D_p = gamma m_p v / A_p >= a_p
     (Eq. penetration_depth).  S3 for v >= v_S3.
     """
-    return 1.0 / (4.0 / 3.0 * p.gamma * p.rho0 * np.asarray(phi_p, dtype=float))
+    return 1.0 / (4.0 / 3.0 * p.gamma * p.rho0 * xm.asarray(phi_p))
 
 
 def v_s3_porous(mp, phi_p, p: Params):
@@ -154,11 +163,11 @@ def v_s3_porous(mp, phi_p, p: Params):
     the crater (Eq. S3_crater_volume) must hold half the projectile volume
     and the energy must exceed E_min.  S3 for v >= v_S3.
     """
-    mp = np.asarray(mp, dtype=float)
-    phi_p = np.asarray(phi_p, dtype=float)
-    v_emin = np.sqrt(2.0 * p.E_min / mp)
-    v_crater = (mp * p.E_t**3 / (2.0 * p.rho0**4 * phi_p**4)) ** (1.0 / 6.0)
-    return np.maximum(v_emin, v_crater)
+    mp = xm.asarray(mp)
+    phi_p = xm.asarray(phi_p)
+    v_emin = xm.sqrt(2.0 * p.E_min / mp)
+    v_crater = xm.power(mp * p.E_t**3 / (2.0 * p.rho0**4 * xm.power(phi_p, 4.0)), 1.0 / 6.0)
+    return xm.maximum(v_emin, v_crater)
 
 
 def p_stick_pP(mp, p: Params):
@@ -169,9 +178,9 @@ def p_stick_pP(mp, p: Params):
     1 / log10(0.1 g / 1e-4 g), so the interpolation stays linear in log m_p
     between the two mass limits if they are changed.
     """
-    mp = np.asarray(mp, dtype=float)
-    span = np.log10(p.pP_b2_mass_min / p.pP_s2_mass_max)
-    return np.clip(-np.log10(mp / p.pP_b2_mass_min) / span, 0.0, 1.0) + 0.0  # + 0.0: no -0.0
+    mp = xm.asarray(mp)
+    span = xm.log10(p.pP_b2_mass_min / p.pP_s2_mass_max)
+    return xm.clip(-xm.log10(mp / p.pP_b2_mass_min) / span, 0.0, 1.0) + 0.0  # + 0.0: no -0.0
 
 
 def f3_cutoff_velocity(p: Params) -> float:
@@ -187,7 +196,7 @@ def mu_exp(v, p: Params):
 
     mu = (v / 100 cm/s)^-1.1, clipped to <= 1 (D9).
     """
-    return np.minimum((np.asarray(v, dtype=float) / p.mu_v_ref) ** p.mu_exp_index, 1.0)
+    return xm.minimum(xm.power(xm.asarray(v) / p.mu_v_ref, p.mu_exp_index), 1.0)
 
 
 def mu_agag(v, p: Params):
@@ -195,7 +204,7 @@ def mu_agag(v, p: Params):
 
     mu = (v / 100 cm/s)^-0.31, clipped to <= 1 (D9).
     """
-    return np.minimum((np.asarray(v, dtype=float) / p.mu_v_ref) ** p.mu_agag_index, 1.0)
+    return xm.minimum(xm.power(xm.asarray(v) / p.mu_v_ref, p.mu_agag_index), 1.0)
 
 
 def erosion_mass_porous(mp, v, p: Params):
@@ -203,8 +212,8 @@ def erosion_mass_porous(mp, v, p: Params):
 
     dm = 6/80 (v / 100 cm/s) (m_p / m0)^0.092 m_p (not yet clipped to m_t).
     """
-    mp = np.asarray(mp, dtype=float)
-    return p.erosion_porous_coeff * (np.asarray(v, dtype=float) / p.v_erosion_ref) * (mp / p.m0) ** p.erosion_mass_index * mp
+    mp = xm.asarray(mp)
+    return p.erosion_porous_coeff * (xm.asarray(v) / p.v_erosion_ref) * xm.power(mp / p.m0, p.erosion_mass_index) * mp
 
 
 def erosion_mass_compact(mp, v, p: Params):
@@ -212,8 +221,8 @@ def erosion_mass_compact(mp, v, p: Params):
 
     dm = 8/550 (v / 100 cm/s) (m_p / m0)^0.092 m_p (not yet clipped to m_t).
     """
-    mp = np.asarray(mp, dtype=float)
-    return p.erosion_compact_coeff * (np.asarray(v, dtype=float) / p.v_erosion_ref) * (mp / p.m0) ** p.erosion_mass_index * mp
+    mp = xm.asarray(mp)
+    return p.erosion_compact_coeff * (xm.asarray(v) / p.v_erosion_ref) * xm.power(mp / p.m0, p.erosion_mass_index) * mp
 
 
 def compacted_phi(phi, p: Params):
@@ -223,8 +232,8 @@ def compacted_phi(phi, p: Params):
     1.5 in volume filling factor, but cannot be compacted higher than the
     critical filling factor").
     """
-    phi = np.asarray(phi, dtype=float)
-    return np.maximum(phi, np.minimum(p.compaction_factor * phi, p.phi_c))
+    phi = xm.asarray(phi)
+    return xm.maximum(phi, xm.minimum(p.compaction_factor * phi, p.phi_c))
 
 
 def f3_transfer_mass(m_porous, phi_porous, m_compact, phi_compact, v, p: Params):
@@ -235,13 +244,13 @@ def f3_transfer_mass(m_porous, phi_porous, m_compact, phi_compact, v, p: Params)
     rho0 phi', Eq. F3_vol_trans with the transferred material at phi' (D11).
     Clipped to [0, m_porous] (D9).
     """
-    frac = np.maximum(p.f3_a - p.f3_b * np.asarray(v, dtype=float), 0.0)
-    m_porous = np.asarray(m_porous, dtype=float)
+    frac = xm.maximum(p.f3_a - p.f3_b * xm.asarray(v), 0.0)
+    m_porous = xm.asarray(m_porous)
     if p.f3_transfer_basis == "compact_volume":
         dm = frac * volume(m_compact, phi_compact, p) * p.rho0 * compacted_phi(phi_porous, p)
     else:
-        dm = frac * m_porous * p.compaction_factor * np.asarray(phi_porous, dtype=float)
-    return np.minimum(dm, m_porous)
+        dm = frac * m_porous * p.compaction_factor * xm.asarray(phi_porous)
+    return xm.minimum(dm, m_porous)
 
 
 # --------------------------------------------------------------------------
@@ -252,8 +261,8 @@ def cm_velocities(v, mp, mt):
 
     v_p = v / (1 + m_p/m_t), v_t = v / (1 + m_t/m_p).
     """
-    v = np.asarray(v, dtype=float)
-    q = np.asarray(mp, dtype=float) / np.asarray(mt, dtype=float)
+    v = xm.asarray(v)
+    q = xm.asarray(mp) / xm.asarray(mt)
     return v / (1.0 + q), v * q / (1.0 + q)
 
 
@@ -264,8 +273,8 @@ def nu_weidling(v, p: Params):
     every B1 velocity (up to 100 cm/s; ~200 cm/s, and ~800 cm/s for the Exp 18
     island's B1 alternative, in light pC), D19.
     """
-    v = np.maximum(np.asarray(v, dtype=float), np.finfo(float).tiny)
-    return p.nu_0 * (v / p.v_ref_weidling) ** p.nu_index
+    v = xm.maximum(xm.asarray(v), _TINY)
+    return p.nu_0 * xm.power(v / p.v_ref_weidling, p.nu_index)
 
 
 def dynamic_pressure(v, phi, p: Params):
@@ -273,8 +282,8 @@ def dynamic_pressure(v, phi, p: Params):
 
     rho = rho0 phi, the compacted body's own density (D19).
     """
-    v = np.asarray(v, dtype=float)
-    return nu_weidling(v, p) * 0.5 * p.rho0 * np.asarray(phi, dtype=float) * v * v
+    v = xm.asarray(v)
+    return nu_weidling(v, p) * 0.5 * p.rho0 * xm.asarray(phi) * v * v
 
 
 def phi_comp(pressure, p: Params):
@@ -284,14 +293,14 @@ def phi_comp(pressure, p: Params):
     as phi2 - (phi2 - phi1) e^-x / (1 + e^-x) so it cannot overflow.  Below:
     (phi1 + phi2)/2 (p / p_m)^((phi2 - phi1)/(phi2 + phi1) / (2 Delta ln 10)).
     """
-    pr = np.maximum(np.asarray(pressure, dtype=float), np.finfo(float).tiny)
-    x = np.log10(pr / p.p_m) / p.Delta
-    xpos = np.maximum(x, 0.0)
-    e = np.exp(-xpos)
+    pr = xm.maximum(xm.asarray(pressure), _TINY)
+    x = xm.log10(pr / p.p_m) / p.Delta
+    xpos = xm.maximum(x, 0.0)
+    e = xm.exp(-xpos)
     high = p.phi_2 - (p.phi_2 - p.phi_1) * e / (1.0 + e)
-    slope = (p.phi_2 - p.phi_1) / (p.phi_2 + p.phi_1) / (2.0 * p.Delta * np.log(10.0))
-    low = 0.5 * (p.phi_1 + p.phi_2) * np.minimum(pr / p.p_m, 1.0) ** slope
-    return np.where(x >= 0.0, high, low)
+    slope = (p.phi_2 - p.phi_1) / (p.phi_2 + p.phi_1) / (2.0 * p.Delta * _LN10)
+    low = 0.5 * (p.phi_1 + p.phi_2) * xm.power(xm.minimum(pr / p.p_m, 1.0), slope)
+    return xm.where(x >= 0.0, high, low)
 
 
 def phi_max_b1(v, phi, p: Params):
@@ -305,9 +314,9 @@ def b1_compaction(v_body, phi, p: Params):
     phi_new = phi + max(0, phi_max(v) - phi) / max(nu(v), 1), with v the
     body's own centre-of-mass velocity (Eqs. red_mass_1/2).
     """
-    phi = np.asarray(phi, dtype=float)
-    inc = np.maximum(phi_max_b1(v_body, phi, p) - phi, 0.0) / np.maximum(nu_weidling(v_body, p), 1.0)
-    return np.minimum(phi + inc, 1.0)
+    phi = xm.asarray(phi)
+    inc = xm.maximum(phi_max_b1(v_body, phi, p) - phi, 0.0) / xm.maximum(nu_weidling(v_body, p), 1.0)
+    return xm.minimum(phi + inc, 1.0)
 
 
 # --------------------------------------------------------------------------
@@ -319,14 +328,14 @@ def porosity_s1(mp, phi_p, mt, phi_t, p: Params):
     Psi = 1/phi; Psi_new = (m_p Psi_p + m_t Psi_t)/(m_p + m_t)
     (1 + m_p Psi_p / (m_t Psi_t))^0.425 with Psi_add = 0.
     """
-    mp = np.asarray(mp, dtype=float)
-    mt = np.asarray(mt, dtype=float)
-    psi_p = 1.0 / np.asarray(phi_p, dtype=float)
-    psi_t = 1.0 / np.asarray(phi_t, dtype=float)
+    mp = xm.asarray(mp)
+    mt = xm.asarray(mt)
+    psi_p = 1.0 / xm.asarray(phi_p)
+    psi_t = 1.0 / xm.asarray(phi_t)
     q = mp / mt
     mean_psi = (q * psi_p + psi_t) / (1.0 + q)
-    psi_new = mean_psi * (1.0 + q * psi_p / psi_t) ** p.ormel_exponent
-    return np.minimum(1.0 / psi_new, 1.0)
+    psi_new = mean_psi * xm.power(1.0 + q * psi_p / psi_t, p.ormel_exponent)
+    return xm.minimum(1.0 / psi_new, 1.0)
 
 
 def porosity_s2a(vp, phi_p, vt, phi_t):
@@ -346,7 +355,7 @@ def porosity_s2b(v_acc, phi_acc, v_add, phi_add, p: Params):
     """
     solid_add = v_add * phi_add
     v_prime = solid_add / compacted_phi(phi_add, p)
-    return np.minimum((v_acc * phi_acc + solid_add) / (v_acc + v_prime), 1.0)
+    return xm.minimum((v_acc * phi_acc + solid_add) / (v_acc + v_prime), 1.0)
 
 
 def s3_new_volume_compact(vt, vp, mp, v, p: Params):
@@ -355,7 +364,7 @@ def s3_new_volume_compact(vt, vp, mp, v, p: Params):
     V = V_t + 5/4 V_p - pi a_p^2 D_p with pi a_p^2 D_p = gamma m_p v
     (Eq. penetration_depth); clipped by the caller to [solid volume, V_t + V_p].
     """
-    return vt + 1.25 * vp - p.gamma * np.asarray(mp, dtype=float) * np.asarray(v, dtype=float)
+    return vt + 1.25 * vp - p.gamma * xm.asarray(mp) * xm.asarray(v)
 
 
 def s3_new_volume_porous(vt, vp, mp, v, p: Params):
@@ -364,36 +373,6 @@ def s3_new_volume_porous(vt, vp, mp, v, p: Params):
     V = V_t + V_p - V_cr with V_cr = (E / E_t)^(3/4) cm^3, E = m_p v^2 / 2
     (Eq. S3_crater_volume); clipped by the caller.
     """
-    e = 0.5 * np.asarray(mp, dtype=float) * np.asarray(v, dtype=float) ** 2
-    return vt + vp - (e / p.E_t) ** 0.75
-
-
-# --------------------------------------------------------------------------
-# Exp 18 polygon (Sect. 2.2.2; D18)
-# --------------------------------------------------------------------------
-def exp18_polygon_crossings(log_m, log_v, p: Params):
-    """Number of Exp 18 polygon edges crossed by a ray from (v, m) towards higher v.
-
-    The polygon's vertices (``exp18_polygon_v``, ``exp18_polygon_m``) are
-    joined by straight lines in (log10 v, log10 m).  Odd count: inside; even
-    and > 0: below the polygon (it lies at higher velocity); 0: above or
-    beside it.  Edges use the half-open rule on the mass coordinate, so a
-    point on a horizontal edge or vertex is counted consistently.
-    ``log_m`` and ``log_v`` broadcast; the per-edge crossing velocity depends
-    on mass only, so a (n_m, 1) x (1, n_v) grid costs one comparison per edge
-    and pixel.
-    """
-    xs = np.log10(np.asarray(p.exp18_polygon_v, dtype=float))
-    ys = np.log10(np.asarray(p.exp18_polygon_m, dtype=float))
-    log_m = np.asarray(log_m, dtype=float)
-    log_v = np.asarray(log_v, dtype=float)
-    count = np.zeros(np.broadcast_shapes(log_m.shape, log_v.shape), dtype=np.int8)
-    n = len(xs)
-    for i in range(n):  # loop over the polygon's edges, not over collisions
-        x1, y1, x2, y2 = xs[i], ys[i], xs[(i + 1) % n], ys[(i + 1) % n]
-        if y1 == y2:
-            continue  # horizontal edges never satisfy the half-open rule
-        spans = (y1 > log_m) != (y2 > log_m)
-        x_cross = x1 + (log_m - y1) * (x2 - x1) / (y2 - y1)
-        count += spans & (x_cross > log_v)
-    return count
+    v = xm.asarray(v)
+    e = 0.5 * xm.asarray(mp) * (v * v)
+    return vt + vp - xm.power(e / p.E_t, 0.75)

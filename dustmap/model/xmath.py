@@ -1,0 +1,99 @@
+"""Elementwise functions for numpy arrays *and* Python floats, bit-identical on both.
+
+The model's equations (:mod:`dustmap.model.physics`), the panel thresholds
+(:mod:`dustmap.model.panels`) and the products (:mod:`dustmap.model.products`)
+are written once, in terms of these functions and the arithmetic operators,
+and run unchanged on arrays (the vectorized path) and on Python floats (the
+scalar path of :func:`dustmap.classify` / :func:`dustmap.outcome` for a single
+collision).
+
+Exactness: ``+ - * /`` and ``sqrt`` are correctly rounded IEEE operations in
+Python and in numpy, so the same expression gives the same bits.  The
+transcendental functions are not: numpy's ``cbrt``, ``power``, ``log10`` and
+``exp`` use SIMD implementations (SVML on AVX-512 machines) that differ from
+the C library's ``math.cbrt``/``pow``/``log10`` by up to 3 ulp.  For a float
+these functions therefore call the numpy ufunc on the float (about 150 ns;
+a numpy scalar call runs the same inner loop as an array element, checked by
+``tests/model/test_scalar_path.py``), never ``math``.  ``x ** y`` with an
+array ``x`` dispatches to ``np.power`` (also for y = 2, 0.5: the results are
+the same bits, tested), so :func:`power` is the one spelling of a
+non-constant power.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["asarray", "cbrt", "sqrt", "power", "log10", "exp", "minimum", "maximum", "where", "clip", "is_scalar"]
+
+_np_cbrt = np.cbrt
+_np_power = np.power
+_np_log10 = np.log10
+_np_exp = np.exp
+
+
+def is_scalar(x) -> bool:
+    """True for a Python float (the scalar path's type)."""
+    return type(x) is float
+
+
+def asarray(x):
+    """``x`` itself if it is a Python float, else ``np.asarray(x, dtype=float)``."""
+    return x if type(x) is float else np.asarray(x, dtype=float)
+
+
+def cbrt(x):
+    """Cube root (numpy's, also for a float)."""
+    return float(_np_cbrt(x)) if type(x) is float else _np_cbrt(x)
+
+
+def sqrt(x):
+    """Square root (correctly rounded: ``math.sqrt`` equals ``np.sqrt``)."""
+    return math.sqrt(x) if type(x) is float else np.sqrt(x)
+
+
+def power(x, y):
+    """``x ** y`` with numpy's ``power`` (also for a float base)."""
+    if type(x) is float:
+        return float(_np_power(x, y))
+    return _np_power(x, y)
+
+
+def log10(x):
+    """Decimal logarithm (numpy's, also for a float)."""
+    return float(_np_log10(x)) if type(x) is float else _np_log10(x)
+
+
+def exp(x):
+    """Exponential (numpy's, also for a float)."""
+    return float(_np_exp(x)) if type(x) is float else _np_exp(x)
+
+
+def minimum(x, y):
+    """Elementwise minimum (inputs are never NaN here)."""
+    if type(x) is float and type(y) is float:
+        return x if x <= y else y
+    return np.minimum(x, y)
+
+
+def maximum(x, y):
+    """Elementwise maximum (inputs are never NaN here)."""
+    if type(x) is float and type(y) is float:
+        return x if x >= y else y
+    return np.maximum(x, y)
+
+
+def clip(x, lo, hi):
+    """``np.clip`` (a float stays a float)."""
+    if type(x) is float:
+        return lo if x < lo else hi if x > hi else x
+    return np.clip(x, lo, hi)
+
+
+def where(cond, a, b):
+    """``np.where``; for a Python bool condition the chosen operand itself."""
+    if type(cond) is bool:
+        return a if cond else b
+    return np.where(cond, a, b)
