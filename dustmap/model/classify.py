@@ -28,6 +28,7 @@ __all__ = [
     "MODEL_MASS_RANGE",
     "MODEL_VELOCITY_RANGE",
     "in_model_domain",
+    "check_r_m",
 ]
 
 
@@ -235,6 +236,27 @@ def _classify_chunk(mp, mt, v, phip, phit, p: Params, r_m):
     return ctype, label, alt, prob
 
 
+def _default_params() -> Params:
+    """The default parameter set, loaded once per process."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = load_params()
+    return _DEFAULT
+
+
+_DEFAULT: Params | None = None
+
+
+def check_r_m(r_m) -> None:
+    """An ``r_m`` override must be a finite number >= 1."""
+    try:
+        ok = bool(np.isfinite(r_m) and r_m >= 1)
+    except TypeError:
+        ok = False
+    if not ok:
+        raise InputError(f"r_m must be a finite number >= 1, got {r_m!r}")
+
+
 def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | None = None) -> Classification:
     """Collision type and outcome(s) of collisions, vectorized.
 
@@ -254,15 +276,22 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     Returns
     -------
     Classification
+        Arrays of the broadcast input shape; for a single collision (every
+        input a scalar) numpy scalars, computed by the scalar path
+        (:mod:`dustmap.model.scalar`).
 
     Raises
     ------
     InputError
         For non-positive, non-finite or out-of-range input.
     """
-    p = load_params() if params is None else params
-    if r_m is not None and not (np.isfinite(r_m) and r_m >= 1):
-        raise InputError(f"r_m must be a finite number >= 1, got {r_m!r}")
+    p = _default_params() if params is None else params
+    if r_m is not None:
+        check_r_m(r_m)
+    one = _scalar.as_floats((m1, m2, v, phi1, phi2))
+    if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
+        fields = _scalar.classify_floats(*one, p, r_m)
+        return _scalar.classification_of(fields, one[2], p)
     m1, m2, v, phi1, phi2 = validate_inputs(m1, m2, v, phi1, phi2)
     shape = m1.shape
     n = m1.size
@@ -299,3 +328,6 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         phit=r["phit"],
         v=v,
     )
+
+
+from . import scalar as _scalar  # noqa: E402  (the scalar path uses Classification, defined above)

@@ -23,7 +23,7 @@ short-circuit, for floats).
 
 from __future__ import annotations
 
-__all__ = ["Ref", "V", "MP", "T", "P", "Cmp", "Flag", "Cond", "ALWAYS", "NEGATED", "STRICT"]
+__all__ = ["Ref", "V", "MP", "T", "P", "Cmp", "Flag", "Cond", "ALWAYS", "NEGATED", "STRICT", "GUARD", "Undecided", "CODE_GLOBALS"]
 
 #: Comparison operators and their negation (inputs are never NaN).
 NEGATED = {"<": ">=", "<=": ">", ">": "<=", ">=": "<"}
@@ -44,6 +44,11 @@ class Ref:
     def expr(self) -> str:
         """Python source that reads the quantity from ``c``."""
         return f"c.p.{self.name}" if self.kind == "param" else f"c.{self.name}"
+
+    @property
+    def local(self) -> str:
+        """Python source in a compiled panel function (locals ``v``, ``mp``, ``p``, ``c``)."""
+        return {"input": self.name, "param": f"p.{self.name}", "threshold": f"c.{self.name}"}[self.kind]
 
     def value(self, c):
         return getattr(c.p, self.name) if self.kind == "param" else getattr(c, self.name)
@@ -96,12 +101,38 @@ class Cond:
         self.scalar = eval(f"lambda c: {sbody}")  # noqa: S307
         self.source = sbody
 
+    def code(self, approx: frozenset = frozenset()) -> str:
+        """Python source of the condition for a compiled panel function (short-circuit ``and``).
+
+        Atoms comparing with a threshold named in ``approx`` are guarded: they
+        call ``_undecided()`` within a relative :data:`GUARD` of it.
+        """
+        return " and ".join(a.atom_code(approx) for a in self.atoms) or "True"
+
     def __and__(self, other: "Cond") -> "Cond":
         return Cond(self.atoms + other.atoms)
 
     def __repr__(self) -> str:
         return " & ".join(map(repr, self.atoms)) or "ALWAYS"
 
+
+#: Relative half-width of the band around an approximate threshold in which a guarded
+#: comparison refuses to decide (docs/performance.md: the scalar path's and the kernel's
+#: thresholds differ from numpy's by at most ~20 ulp, 4.4e-15; 1e-12 leaves a factor 200).
+GUARD = 1e-12
+_LO, _HI = 1.0 - GUARD, 1.0 + GUARD
+
+
+class Undecided(Exception):
+    """A guarded comparison was too close to call; the caller recomputes exactly."""
+
+
+def _undecided():
+    raise Undecided
+
+
+#: Globals of compiled panel functions.
+CODE_GLOBALS = {"_undecided": _undecided, "_LO": _LO, "_HI": _HI}
 
 class Cmp(Cond):
     """Atom ``lhs op rhs`` (``lhs`` is ``V`` or ``MP``)."""
@@ -113,6 +144,12 @@ class Cmp(Cond):
     @property
     def expr(self) -> str:
         return f"{self.lhs.expr} {self.op} {self.rhs.expr}"
+
+    def atom_code(self, approx: frozenset) -> str:
+        x, t = self.lhs.local, self.rhs.local
+        if self.rhs.kind == "threshold" and self.rhs.name in approx:
+            return f"(_undecided() if (t := {t}) * _LO <= {x} <= t * _HI else {x} {self.op} t)"
+        return f"{x} {self.op} {t}"
 
     def __invert__(self) -> "Cmp":
         return Cmp(self.lhs, NEGATED[self.op], self.rhs)
@@ -130,6 +167,9 @@ class Flag(Cond):
 
     @property
     def expr(self) -> str:
+        return f"c.{self.name}"
+
+    def atom_code(self, approx: frozenset) -> str:
         return f"c.{self.name}"
 
     def __repr__(self) -> str:

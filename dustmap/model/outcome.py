@@ -12,10 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .classify import CHUNK, Classification, classify
+from . import scalar as _scalar
+from .classify import CHUNK, Classification, _default_params, check_r_m, classify
 from .outcomes import LABEL_CODES, OUTCOMES
 from .params import Params, load_params
-from .products import PRODUCT_FIELDS, Bodies, Products, empty_products
+from .products import PRODUCT_FIELDS, Bodies, Products, empty_products, store_fields
 
 __all__ = ["Outcome", "outcome", "compute_products"]
 
@@ -32,7 +33,7 @@ def _fill(label, b: Bodies, p: Params, breakup: bool) -> dict[str, np.ndarray]:
     for code, spec in enumerate(OUTCOMES):
         i = np.flatnonzero(label == code)
         if i.size:
-            spec.products(out, i, b, p, breakup)
+            store_fields(out, i, spec.products(b.take(i), p, breakup))
     return out
 
 
@@ -87,7 +88,12 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
     that the temporaries stay in cache.  Products have the input's shape
     (``mass`` and ``phi`` with a trailing axis of length 3).
     """
-    p = load_params() if params is None else params
+    p = _default_params() if params is None else params
+    one = _scalar.as_floats((m1, m2, v, phi1, phi2))
+    if one is not None:  # a single collision: the scalar path
+        if r_m is not None:
+            check_r_m(r_m)
+        return _scalar.outcome_of(_scalar.classify_floats(*one, p, r_m), one[2], p, Outcome)
     c = classify(m1, m2, v, phi1, phi2, p, r_m)
     shape = np.shape(c.label)
     n = int(np.size(c.label))

@@ -50,8 +50,8 @@ class OutcomeSpec:
     growth : str
         Colour of the target's mass change (one of :data:`GROWTH`).
     products : callable
-        ``products(out, i, bodies, params, breakup)`` fills the product arrays
-        of the collisions ``i`` (:mod:`dustmap.model.products`).
+        ``products(bodies, params, breakup) -> dict`` returns the product
+        fields of the collisions ``bodies`` (:mod:`dustmap.model.products`).
     equations : callable
         ``equations(ctype, mp, v, params, variant)`` -> the paper's equation
         labels behind this outcome for one collision.

@@ -25,7 +25,7 @@ import numpy as np
 from . import physics as ph
 from . import xmath as xm
 from .collision_types import TYPES
-from .conditions import ALWAYS, MP, V, Cond, Flag, P, Ref, T
+from .conditions import ALWAYS, CODE_GLOBALS, MP, V, Cond, Flag, P, Ref, T
 from .outcomes import GROWTH, LABEL_CODES, NO_LABEL, label_growth_table
 from .regions import EXP4, PC_LIGHT
 
@@ -36,6 +36,7 @@ __all__ = [
     "PanelInputs",
     "evaluate_panel",
     "first_rule",
+    "compile_first_rule",
     "label_growth",
     "growth_code",
 ]
@@ -131,13 +132,14 @@ class lazy:
     :meth:`PanelInputs.with_velocity` drops those and keeps the rest.
     """
 
-    def __init__(self, fn=None, velocity=False):
-        self.velocity = velocity
+    def __init__(self, fn=None, velocity=False, name=None):
+        self.velocity, self.name = velocity, name
         if fn is not None:
             self(fn)
 
     def __call__(self, fn):
-        self.fn, self.name, self.__doc__ = fn, fn.__name__, fn.__doc__
+        self.fn, self.__doc__ = fn, fn.__doc__
+        self.name = self.name or fn.__name__
         return self
 
     def __get__(self, obj, cls=None):
@@ -282,11 +284,50 @@ def evaluate_panel(panel: str, c: PanelInputs):
     return label, alt, prob
 
 
-def first_rule(panel: str, c: PanelInputs) -> tuple[int, int, float]:
-    """The outcome of ONE collision (``c`` holds Python floats): the first rule of the panel that holds.
+def compile_first_rule(panel: str, approx: frozenset = frozenset()):
+    """Compile a panel's rule table into one Python function of ONE collision (floats).
+
+    The function tries the rules in order (``if cond: return ...``, conditions
+    short-circuit), so the thresholds of later rules are never computed, and
+    returns ``(label, alt, p_label)`` codes as :func:`evaluate_panel` does
+    element by element (D22 included).  Comparisons with the thresholds named
+    in ``approx`` are guarded (:meth:`~dustmap.model.conditions.Cond.code`).
+    The source is kept as the function's ``source`` attribute.
+    """
+    lines = [f"def first_rule_{panel}(c):", "    v, mp, p = c.v, c.mp, c.p"]
+    for r in PANEL_RULES[panel]:
+        if r.alt is None:
+            result = f"({_L[r.label]}, {NO_LABEL}, 1.0)"
+        else:
+            prob = r.p.local if isinstance(r.p, Ref) else repr(float(r.p))
+            result = f"_probabilistic({_L[r.label]}, {_L[r.alt]}, {prob})"
+        cond = r.when.code(approx)
+        lines.append(f"    return {result}" if cond == "True" else f"    if {cond}:\n        return {result}")
+    if PANEL_RULES[panel][-1].when.atoms:
+        lines.append(f"    raise AssertionError('panel {panel} has no rule that always holds')")
+    source = "\n".join(lines) + "\n"
+    namespace = {**CODE_GLOBALS, "_probabilistic": _probabilistic}
+    exec(source, namespace)  # noqa: S102 - source generated above from PANEL_RULES
+    fn = namespace[f"first_rule_{panel}"]
+    fn.source = source
+    return fn
+
+
+def _probabilistic(label: int, alt: int, prob: float) -> tuple[int, int, float]:
+    if prob <= 0.0:  # certain alternative (D22), as evaluate_panel
+        return alt, NO_LABEL, 1.0
+    return label, (NO_LABEL if prob >= 1.0 else alt), prob
+
+
+_FIRST_RULE = {panel: compile_first_rule(panel) for panel in PANEL_RULES}
+
+
+def first_rule(panel: str, c) -> tuple[int, int, float]:
+    """The outcome of ONE collision (``c``: a :class:`PanelInputs` of Python floats).
 
     Same rules and the same result as :func:`evaluate_panel`, but the rules are
-    tried in order and the thresholds of later rules are never computed.
+    tried in order and the thresholds of later rules are never computed
+    (:func:`compile_first_rule`).
 
     Returns
     -------
@@ -294,28 +335,22 @@ def first_rule(panel: str, c: PanelInputs) -> tuple[int, int, float]:
         Label codes (``alt`` -1 where the outcome is certain).
     p_label : float
     """
-    for r in PANEL_RULES[panel]:
-        if r.when.scalar(c):
-            if r.alt is None:
-                return _L[r.label], NO_LABEL, 1.0
-            prob = r.probability(c)
-            if prob <= 0.0:  # certain alternative (D22), as evaluate_panel
-                return _L[r.alt], NO_LABEL, 1.0
-            return _L[r.label], (NO_LABEL if prob >= 1.0 else _L[r.alt]), prob
-    raise AssertionError(f"panel {panel} has no rule that always holds")  # pragma: no cover
+    return _FIRST_RULE[panel](c)
 
 
 _EXCEPTIONS = [(TYPES.index(t), _L[lab], cond, GROWTH.index(col)) for t, lab, cond, col in GROWTH_EXCEPTIONS]
+_GROWTH_OF = tuple(int(g) for g in _LABEL_GROWTH_OR_NONE[1:])
+_EXCEPTION_OF = {(t, lab): (cond, g) for t, lab, cond, g in _EXCEPTIONS}
 
 
 def growth_code(label: int, ctype: int, c) -> int:
     """Growth colour code of one collision's label (``c`` holds Python floats, at least ``v`` and ``p``)."""
     if label < 0:
         return -1
-    for t, lab, cond, g in _EXCEPTIONS:
-        if ctype == t and label == lab and cond.scalar(c):
-            return g
-    return int(_LABEL_GROWTH_OR_NONE[label + 1])
+    exc = _EXCEPTION_OF.get((ctype, label))
+    if exc is not None and exc[0].scalar(c):
+        return exc[1]
+    return _GROWTH_OF[label]
 
 
 def label_growth(label, ctype, v, p):

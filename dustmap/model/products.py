@@ -1,11 +1,14 @@
 """What comes out of a collision: one products function per outcome label.
 
 Sects. 3 and 5 and Table 3 of Güttler et al. (2010); decisions D6-D21 of
-``docs/model.md``.  Each function fills the product arrays of the collisions
-``i`` that have its label; the outcome registry
+``docs/model.md``.  Each function takes the collisions that have its label
+(:class:`Bodies`: arrays, or Python floats for one collision) and returns the
+product fields it sets (``mass0`` .. ``mass2`` and ``phi0`` .. ``phi2`` for
+the three slots, ``frag_mass``, ...); the rest keep the empty values of
+:func:`empty_products`.  The outcome registry
 (:data:`dustmap.model.outcomes.OUTCOMES`) ties a label to its function and
-:func:`dustmap.model.outcome.compute_products` calls them.  Everything is
-vectorized over the selected collisions.
+:mod:`dustmap.model.outcome` calls them: the same code for a batch and for a
+single collision (bit-identical, :mod:`dustmap.model.xmath`).
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import physics as ph
+from . import xmath as xm
 from .collision_types import TYPES
 from .regions import in_exp4_region
 
@@ -23,12 +27,15 @@ __all__ = [
     "Bodies",
     "PRODUCT_FIELDS",
     "empty_products",
+    "empty_fields",
+    "store_fields",
     "breakup_is_target",
     "products_s1",
     "products_s2",
     "products_s3",
     "products_s4",
     "products_b1",
+    "b1_breakup",
     "products_b2",
     "products_f1",
     "products_f2",
@@ -100,7 +107,7 @@ class Products:
 
 @dataclass(frozen=True)
 class Bodies:
-    """The collisions a products function works on (1-D arrays, projectile/target order)."""
+    """The collisions a products function works on (projectile/target order): 1-D arrays, or floats for one."""
 
     ctype: np.ndarray
     mp: np.ndarray
@@ -113,8 +120,15 @@ class Bodies:
 
     @classmethod
     def of(cls, ctype, mp, mt, v, phip, phit, p) -> "Bodies":
-        mp, mt, v, phip, phit = (np.asarray(x, dtype=float).ravel() for x in (mp, mt, v, phip, phit))
-        return cls(np.asarray(ctype).ravel(), mp, mt, v, phip, phit, ph.volume(mp, phip, p), ph.volume(mt, phit, p))
+        """1-D arrays of collisions; Python floats (and an int ``ctype``) for one collision."""
+        if type(mp) is not float:
+            mp, mt, v, phip, phit = (np.asarray(x, dtype=float).ravel() for x in (mp, mt, v, phip, phit))
+            ctype = np.asarray(ctype).ravel()
+        return cls(ctype, mp, mt, v, phip, phit, ph.volume(mp, phip, p), ph.volume(mt, phit, p))
+
+    def take(self, i) -> "Bodies":
+        """The collisions at indices ``i``."""
+        return Bodies(*(x[i] for x in (self.ctype, self.mp, self.mt, self.v, self.phip, self.phit, self.vol_p, self.vol_t)))
 
 
 def empty_products(n: int, phip, phit) -> dict[str, np.ndarray]:
@@ -132,9 +146,29 @@ def empty_products(n: int, phip, phit) -> dict[str, np.ndarray]:
     }
 
 
+def empty_fields(phip: float, phit: float) -> dict[str, float]:
+    """The fields of one collision holding nothing (as :func:`empty_products`)."""
+    return {
+        "mass0": 0.0, "mass1": 0.0, "mass2": 0.0, "phi0": phit, "phi1": phip, "phi2": phit,
+        "frag_mass": 0.0, "frag_largest": 0.0, "frag_phi": phip,
+        "mass_transferred": 0.0, "mass_eroded": 0.0, "target_mass_change": 0.0,
+    }  # fmt: skip
+
+
+def store_fields(out: dict[str, np.ndarray], i, fields: dict) -> None:
+    """Write the fields returned by a products function into the product arrays at collisions ``i``."""
+    for key, value in fields.items():
+        if key[-1].isdigit():  # mass0 .. phi2: a slot
+            out[key[:-1]][i, int(key[-1])] = value
+        else:
+            out[key][i] = value
+
+
 def breakup_is_target(phip, phit, p):
-    """True where the target is the body that breaks in a B1 breakup (D10)."""
+    """True where the target is the body that breaks in a B1 breakup (D10); arrays or floats."""
     rule = p.b1_breakup_body
+    if type(phip) is float:
+        return True if rule == "target" else False if rule == "projectile" else phit <= phip
     phip, phit = np.broadcast_arrays(np.asarray(phip, dtype=float), np.asarray(phit, dtype=float))
     if rule == "target":
         return np.ones(phip.shape, dtype=bool)
@@ -144,131 +178,143 @@ def breakup_is_target(phip, phit, p):
 
 
 # --------------------------------------------------------------------------
-# one function per label: fill ``out`` at the collisions ``i`` of ``b``
+# one function per label: the product fields of the collisions ``b``
 # --------------------------------------------------------------------------
-def _merge(out, i, b: Bodies, phi_new) -> None:
-    out["mass"][i, 0] = b.mt[i] + b.mp[i]
-    out["phi"][i, 0] = phi_new
-    out["target_mass_change"][i] = b.mp[i]
+def _merged(b: Bodies, phi_new) -> dict:
+    return {"mass0": b.mt + b.mp, "phi0": phi_new, "target_mass_change": b.mp}
 
 
-def products_s1(out, i, b: Bodies, p, breakup=False) -> None:
+def products_s1(b: Bodies, p, breakup=False) -> dict:
     """S1, hit-and-stick: one aggregate at Eq. porosity_S1 (D8, D12)."""
-    _merge(out, i, b, ph.porosity_s1(b.mp[i], b.phip[i], b.mt[i], b.phit[i], p))
+    return _merged(b, ph.porosity_s1(b.mp, b.phip, b.mt, b.phit, p))
 
 
-def products_s2(out, i, b: Bodies, p, breakup=False) -> None:
+def products_s2(b: Bodies, p, breakup=False) -> dict:
     """S2: Eq. porosity_S2a; Eq. porosity_S2b in the Exp 4 region of pP and pC (D6)."""
-    exp4 = np.isin(b.ctype[i], (_T["pP"], _T["pC"])) & in_exp4_region(b.mp[i], b.v[i], p)
-    phi_a = ph.porosity_s2a(b.vol_p[i], b.phip[i], b.vol_t[i], b.phit[i])
-    phi_b = ph.porosity_s2b(b.vol_t[i], b.phit[i], b.vol_p[i], b.phip[i], p)
-    _merge(out, i, b, np.where(exp4, phi_b, phi_a))
+    exp4 = ((b.ctype == _T["pP"]) | (b.ctype == _T["pC"])) & in_exp4_region(b.mp, b.v, p)
+    phi_a = ph.porosity_s2a(b.vol_p, b.phip, b.vol_t, b.phit)
+    phi_b = ph.porosity_s2b(b.vol_t, b.phit, b.vol_p, b.phip, p)
+    return _merged(b, xm.where(exp4, phi_b, phi_a))
 
 
-def products_s3(out, i, b: Bodies, p, breakup=False) -> None:
+def products_s3(b: Bodies, p, breakup=False) -> dict:
     """S3: Eq. porosity_S3 with Eq. S3_new_vol_porous / S3_crater_volume (D13)."""
-    compact = b.phip[i] >= p.phi_c
-    v_new = np.where(
-        compact,
-        ph.s3_new_volume_compact(b.vol_t[i], b.vol_p[i], b.mp[i], b.v[i], p),
-        ph.s3_new_volume_porous(b.vol_t[i], b.vol_p[i], b.mp[i], b.v[i], p),
+    v_new = xm.where(
+        b.phip >= p.phi_c,
+        ph.s3_new_volume_compact(b.vol_t, b.vol_p, b.mp, b.v, p),
+        ph.s3_new_volume_porous(b.vol_t, b.vol_p, b.mp, b.v, p),
     )
-    solid = b.vol_t[i] * b.phit[i] + b.vol_p[i] * b.phip[i]
-    v_new = np.clip(v_new, solid, b.vol_t[i] + b.vol_p[i])
-    _merge(out, i, b, np.minimum(solid / v_new, 1.0))
+    solid = b.vol_t * b.phit + b.vol_p * b.phip
+    v_new = xm.clip(v_new, solid, b.vol_t + b.vol_p)
+    return _merged(b, xm.minimum(solid / v_new, 1.0))
 
 
-def products_s4(out, i, b: Bodies, p, breakup=False) -> None:
+def products_s4(b: Bodies, p, breakup=False) -> dict:
     """S4: the projectile fragments, dm goes to the target at Eq. porosity_S2b (Sect. 3 S4).
 
     dm = 2.3 % of m_p (pC, cC) or Eq. F3_mass_trans (pc, D7); fragment sizes
     from Eq. mu_v_exp (Eq. mu_v_ag-ag in cC), D15.
     """
-    mp, mt, v, phip = b.mp[i], b.mt[i], b.v[i], b.phip[i]
-    is_pc = b.ctype[i] == _T["pc"]
-    dm = np.where(is_pc, ph.f3_transfer_mass(mp, phip, mt, b.phit[i], v, p), p.s4_transfer_fraction * mp)
-    out["mass"][i, 0] = mt + dm
-    out["phi"][i, 0] = ph.porosity_s2b(b.vol_t[i], b.phit[i], dm / (p.rho0 * phip), phip, p)
+    mp, mt, v, phip = b.mp, b.mt, b.v, b.phip
+    dm = xm.where(b.ctype == _T["pc"], ph.f3_transfer_mass(mp, phip, mt, b.phit, v, p), p.s4_transfer_fraction * mp)
     frag = mp - dm
-    mu = np.where(b.ctype[i] == _T["cC"], ph.mu_agag(v, p), ph.mu_exp(v, p))
-    out["frag_mass"][i] = frag
-    out["frag_largest"][i] = np.minimum(mu * mp, frag)
-    out["frag_phi"][i] = phip
-    out["mass_transferred"][i] = dm
-    out["target_mass_change"][i] = dm
+    mu = xm.where(b.ctype == _T["cC"], ph.mu_agag(v, p), ph.mu_exp(v, p))
+    return {
+        "mass0": mt + dm,
+        "phi0": ph.porosity_s2b(b.vol_t, b.phit, dm / (p.rho0 * phip), phip, p),
+        "frag_mass": frag,
+        "frag_largest": xm.minimum(mu * mp, frag),
+        "frag_phi": phip,
+        "mass_transferred": dm,
+        "target_mass_change": dm,
+    }
 
 
-def products_b1(out, i, b: Bodies, p, breakup=False) -> None:
+def products_b1(b: Bodies, p, breakup=False) -> dict:
     """B1: bouncing with compaction, Eqs. weidling_ff_increase - B1_phi_max_scale (D19).
 
     ``breakup``: the P_frag variant, the weaker body splits into two halves (D10).
     """
-    mp, mt = b.mp[i], b.mt[i]
-    vp_cm, vt_cm = ph.cm_velocities(b.v[i], mp, mt)
-    mass, phi = out["mass"], out["phi"]
-    mass[i, 0], phi[i, 0] = mt, ph.b1_compaction(vt_cm, b.phit[i], p)
-    mass[i, 1], phi[i, 1] = mp, ph.b1_compaction(vp_cm, b.phip[i], p)
-    if not breakup:
-        return
-    tgt = breakup_is_target(b.phip[i], b.phit[i], p)
-    it, ip = i[tgt], i[~tgt]
-    mass[it, 0] = 0.5 * b.mt[it]
-    mass[it, 2], phi[it, 2] = 0.5 * b.mt[it], phi[it, 0]
-    out["target_mass_change"][it] = -0.5 * b.mt[it]
-    mass[ip, 1] = 0.5 * b.mp[ip]
-    mass[ip, 2], phi[ip, 2] = 0.5 * b.mp[ip], phi[ip, 1]
+    mp, mt = b.mp, b.mt
+    vp_cm, vt_cm = ph.cm_velocities(b.v, mp, mt)
+    out = {"mass0": mt, "phi0": ph.b1_compaction(vt_cm, b.phit, p), "mass1": mp, "phi1": ph.b1_compaction(vp_cm, b.phip, p)}
+    return b1_breakup(out, b, p) if breakup else out
 
 
-def products_b2(out, i, b: Bodies, p, breakup=False) -> None:
+def b1_breakup(b1: dict, b: Bodies, p) -> dict:
+    """The B1 breakup variant from the fields of :func:`products_b1`: the weaker body splits into two halves (D10)."""
+    mp, mt, phi0, phi1 = b.mp, b.mt, b1["phi0"], b1["phi1"]
+    tgt = breakup_is_target(b.phip, b.phit, p)
+    half_t, half_p = 0.5 * mt, 0.5 * mp
+    return {
+        **b1,
+        "mass0": xm.where(tgt, half_t, mt),
+        "mass1": xm.where(tgt, mp, half_p),
+        "mass2": xm.where(tgt, half_t, half_p),
+        "phi2": xm.where(tgt, phi0, phi1),
+        "target_mass_change": xm.where(tgt, -half_t, 0.0),
+    }
+
+
+def products_b2(b: Bodies, p, breakup=False) -> dict:
     """B2: bouncing with mass transfer of m_p from the target to the projectile (Eq. porosity_S2b, indices swapped)."""
-    dm = np.minimum(b.mp[i], b.mt[i])
-    out["mass"][i, 0] = b.mt[i] - dm
-    out["mass"][i, 1] = b.mp[i] + dm
-    out["phi"][i, 1] = ph.porosity_s2b(b.vol_p[i], b.phip[i], dm / (p.rho0 * b.phit[i]), b.phit[i], p)
-    out["mass_transferred"][i] = dm
-    out["target_mass_change"][i] = -dm
+    dm = xm.minimum(b.mp, b.mt)
+    return {
+        "mass0": b.mt - dm,
+        "mass1": b.mp + dm,
+        "phi1": ph.porosity_s2b(b.vol_p, b.phip, dm / (p.rho0 * b.phit), b.phit, p),
+        "mass_transferred": dm,
+        "target_mass_change": -dm,
+    }
 
 
-def products_f1(out, i, b: Bodies, p, breakup=False) -> None:
+def products_f1(b: Bodies, p, breakup=False) -> dict:
     """F1: both bodies fragment; the two largest hold mu(v)(m_p + m_t), Eq. mu_v_ag-ag (D14, D15)."""
-    total = b.mp[i] + b.mt[i]
-    out["frag_mass"][i] = total
-    out["frag_largest"][i] = np.minimum(0.5 * ph.mu_agag(b.v[i], p) * total, total)
-    out["frag_phi"][i] = total / (p.rho0 * (b.vol_p[i] + b.vol_t[i]))
-    out["target_mass_change"][i] = out["frag_largest"][i] - b.mt[i]
+    total = b.mp + b.mt
+    largest = xm.minimum(0.5 * ph.mu_agag(b.v, p) * total, total)
+    return {
+        "frag_mass": total,
+        "frag_largest": largest,
+        "frag_phi": total / (p.rho0 * (b.vol_p + b.vol_t)),
+        "target_mass_change": largest - b.mt,
+    }
 
 
-def products_f2(out, i, b: Bodies, p, breakup=False) -> None:
+def products_f2(b: Bodies, p, breakup=False) -> dict:
     """F2: erosion, Eqs. mass_loss_erosion_porous / _compact, clipped to m_t.
 
     A porous projectile is destroyed and joins the ejecta; a compact one
     stays intact (D20: "only the porous aggregate is able to fragment").
     """
-    mp, mt, v, phip, phit = b.mp[i], b.mt[i], b.v[i], b.phip[i], b.phit[i]
-    porous_t = phit < p.phi_c
-    dm = np.where(porous_t, ph.erosion_mass_porous(mp, v, p), ph.erosion_mass_compact(mp, v, p))
-    dm = np.minimum(dm, mt)
-    out["mass"][i, 0] = mt - dm
+    mp, mt, v, phip, phit = b.mp, b.mt, b.v, b.phip, b.phit
+    dm = xm.where(phit < p.phi_c, ph.erosion_mass_porous(mp, v, p), ph.erosion_mass_compact(mp, v, p))
+    dm = xm.minimum(dm, mt)
     keep = phip >= p.phi_c
-    out["mass"][i, 1] = np.where(keep, mp, 0.0)
-    m_in = np.where(keep, 0.0, mp)  # projectile mass in the ejecta
+    m_in = xm.where(keep, 0.0, mp)  # projectile mass in the ejecta
     frag = dm + m_in
-    out["frag_mass"][i] = frag
-    out["frag_largest"][i] = np.minimum(ph.mu_exp(v, p) * mp, frag)
     vol_ej = dm / (p.rho0 * phit) + m_in / (p.rho0 * phip)
-    out["frag_phi"][i] = np.where(frag > 0, frag / (p.rho0 * np.where(vol_ej > 0, vol_ej, 1.0)), phit)
-    out["mass_eroded"][i] = dm
-    out["target_mass_change"][i] = -dm
+    return {
+        "mass0": mt - dm,
+        "mass1": xm.where(keep, mp, 0.0),
+        "frag_mass": frag,
+        "frag_largest": xm.minimum(ph.mu_exp(v, p) * mp, frag),
+        "frag_phi": xm.where(frag > 0, frag / (p.rho0 * xm.where(vol_ej > 0, vol_ej, 1.0)), phit),
+        "mass_eroded": dm,
+        "target_mass_change": -dm,
+    }
 
 
-def products_f3(out, i, b: Bodies, p, breakup=False) -> None:
+def products_f3(b: Bodies, p, breakup=False) -> dict:
     """F3 (cp): the porous target fragments, the compact projectile gains dm of Eq. F3_mass_trans (D7, D21)."""
-    dm = ph.f3_transfer_mass(b.mt[i], b.phit[i], b.mp[i], b.phip[i], b.v[i], p)
-    out["mass"][i, 1] = b.mp[i] + dm
-    out["phi"][i, 1] = ph.porosity_s2b(b.vol_p[i], b.phip[i], dm / (p.rho0 * b.phit[i]), b.phit[i], p)  # indices swapped
-    frag = b.mt[i] - dm
-    out["frag_mass"][i] = frag
-    out["frag_largest"][i] = 0.5 * ph.mu_agag(b.v[i], p) * frag  # like F1, of the fragmenting mass (D15)
-    out["frag_phi"][i] = b.phit[i]
-    out["mass_transferred"][i] = dm
-    out["target_mass_change"][i] = out["frag_largest"][i] - b.mt[i]
+    dm = ph.f3_transfer_mass(b.mt, b.phit, b.mp, b.phip, b.v, p)
+    frag = b.mt - dm
+    largest = 0.5 * ph.mu_agag(b.v, p) * frag  # like F1, of the fragmenting mass (D15)
+    return {
+        "mass1": b.mp + dm,
+        "phi1": ph.porosity_s2b(b.vol_p, b.phip, dm / (p.rho0 * b.phit), b.phit, p),  # indices swapped
+        "frag_mass": frag,
+        "frag_largest": largest,
+        "frag_phi": b.phit,
+        "mass_transferred": dm,
+        "target_mass_change": largest - b.mt,
+    }
