@@ -5,6 +5,8 @@ Library entry points::
     from dustmap import classify, outcome, load_params
     c = classify(m1, m2, v, phi1, phi2)      # types and outcome labels, vectorized
     o = outcome(m1, m2, v, phi1, phi2)       # plus products of every outcome
+    pairs = Pairs(m1, m2, phi1, phi2)        # fixed pairs, new velocities each step
+    c = pairs.classify(v)                    # == classify(m1, m2, v, phi1, phi2)
 
 Units are CGS (g, cm s^-1).  The model and every interpretation of the paper
 are documented in ``docs/model.md``; the package layout in
@@ -16,6 +18,7 @@ from .model.classify import Classification, InputError, classify
 from .model.collision_types import TYPES
 from .model.outcome import Outcome, outcome
 from .model.outcomes import GROWTH, LABELS, OUTCOMES
+from .model.pairs import Pairs
 from .model.params import ParameterError, Params, available_params, load_params
 from .model.products import Products
 
@@ -24,6 +27,7 @@ __version__ = "0.1.0"
 __all__ = [
     "classify",
     "outcome",
+    "Pairs",
     "load_params",
     "available_params",
     "Params",

@@ -11,4 +11,10 @@ Modules, in dependency order (each imports only those above it):
 * :mod:`~dustmap.model.panels` -- the eight panel rule tables of Sect. 4.
 * :mod:`~dustmap.model.classify` -- input validation and the vectorized classification.
 * :mod:`~dustmap.model.outcome` -- classification plus products of every branch.
+* :mod:`~dustmap.model.scalar` -- the scalar path of classify/outcome for one collision.
+* :mod:`~dustmap.model.pairs` -- :class:`~dustmap.Pairs`: fixed pairs, new velocities.
+
+Helpers: :mod:`~dustmap.model.xmath` (functions bit-identical on floats and
+arrays), :mod:`~dustmap.model.conditions` (the language of the rule tables),
+:mod:`~dustmap.model.polygon` (the Exp 18 polygon).
 """

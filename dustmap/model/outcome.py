@@ -15,10 +15,10 @@ import numpy as np
 from . import scalar as _scalar
 from .classify import CHUNK, Classification, _default_params, check_r_m, classify
 from .outcomes import LABEL_CODES, OUTCOMES
-from .params import Params, load_params
+from .params import Params
 from .products import PRODUCT_FIELDS, Bodies, Products, empty_products, store_fields
 
-__all__ = ["Outcome", "outcome", "compute_products"]
+__all__ = ["Outcome", "outcome", "outcome_of", "compute_products"]
 
 _B1 = LABEL_CODES["B1"]
 
@@ -94,7 +94,11 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
         if r_m is not None:
             check_r_m(r_m)
         return _scalar.outcome_of(_scalar.classify_floats(*one, p, r_m), one[2], p, Outcome)
-    c = classify(m1, m2, v, phi1, phi2, p, r_m)
+    return outcome_of(classify(m1, m2, v, phi1, phi2, p, r_m), p)
+
+
+def outcome_of(c: Classification, p: Params) -> Outcome:
+    """The :class:`Outcome` of classified collisions (arrays): the products of every branch, chunk by chunk."""
     shape = np.shape(c.label)
     n = int(np.size(c.label))
     store: dict[str, dict[str, np.ndarray]] = {k: {} for k in ("primary", "alternative", "breakup")}
