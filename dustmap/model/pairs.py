@@ -31,11 +31,15 @@ from .classify import (
 )
 from .collision_types import TYPES, collision_type, order_bodies
 from .outcome import Outcome, outcome_of
-from .panels import PanelInputs, evaluate_panel, label_growth
+from .panels import GROWTH_EXCEPTIONS, PANEL_RULES, PanelInputs, evaluate_panel, label_growth
+from .conditions import Cmp, Flag
 from .params import Params
+from . import physics as ph
 from .products import breakup_is_target
 
 __all__ = ["Pairs"]
+
+_VLO, _VHI = VELOCITY_LIMITS
 
 _V_FIELDS = ("label", "alt_label", "p_label", "growth", "alt_growth", "v")
 _V_DTYPES = {"label": np.int8, "alt_label": np.int8, "p_label": float, "growth": np.int8, "alt_growth": np.int8, "v": float}
@@ -95,22 +99,7 @@ class Pairs:
             for k, x in (("ctype", ctype), ("mp", mp), ("mt", mt), ("phip", phip), ("phit", phit), ("first_is_projectile", first), ("breakup_is_target", brk))
         }
         self._ctype = ctype
-        self._groups = []  # (panel, index chunk, PanelInputs holding every velocity-independent quantity)
-        for code, panel in enumerate(TYPES):
-            idx = np.flatnonzero(ctype == code)
-            for s in range(0, idx.size, CHUNK):  # chunks keep each call's temporaries in cache
-                i = idx[s : s + CHUNK]
-                self._groups.append((panel, i, self._prepare(panel, PanelInputs(mp[i], mt[i], None, phip[i], phit[i], p))))
-
-    @staticmethod
-    def _prepare(panel: str, c: PanelInputs) -> PanelInputs:
-        """Compute every velocity-independent quantity the panel's rules use, by evaluating them once."""
-        probe = c.with_velocity(np.ones(c.mp.shape))
-        evaluate_panel(panel, probe)
-        for k, x in probe.__dict__.items():
-            if k not in c.__dict__ and not getattr(getattr(PanelInputs, k, None), "velocity", False):
-                c.__dict__[k] = x
-        return c
+        self._table = _BreakpointTable(mp, mt, phip, phit, ctype, p)
 
     def __len__(self) -> int:
         return int(np.prod(self.shape, dtype=np.int64))
@@ -160,17 +149,171 @@ class Pairs:
         elif not isinstance(out, Classification) or out.mp is not self._static["mp"]:
             raise ValueError("out must be a Classification made by this Pairs object (Pairs.empty() or Pairs.classify())")
         out.v[...] = v
-        vflat = out.v.reshape(-1)
-        label, alt, prob = (getattr(out, k).reshape(-1) for k in ("label", "alt_label", "p_label"))
-        for panel, i, c in self._groups:
-            label[i], alt[i], prob[i] = evaluate_panel(panel, c.with_velocity(vflat[i]))
-        p = self.params
-        for s in range(0, vflat.size, CHUNK):
-            e = min(s + CHUNK, vflat.size)
-            out.growth.reshape(-1)[s:e] = label_growth(label[s:e], self._ctype[s:e], vflat[s:e], p)
-            out.alt_growth.reshape(-1)[s:e] = label_growth(alt[s:e], self._ctype[s:e], vflat[s:e], p)
+        self._table.classify(out.v.reshape(-1), *(getattr(out, k).reshape(-1) for k in ("label", "alt_label", "p_label", "growth", "alt_growth")))
         return out
 
     def outcome(self, v) -> Outcome:
         """Classification and products at velocities ``v``: what :func:`dustmap.outcome` returns."""
         return outcome_of(self.classify(v), self.params)
+
+
+# --------------------------------------------------------------------------
+# the per-pair breakpoint table
+# --------------------------------------------------------------------------
+def _velocity_atoms(panel: str) -> list[Cmp]:
+    """The comparisons of v in the panel's rules and growth exceptions."""
+    conds = [r.when for r in PANEL_RULES[panel]] + [cond for t, _, cond, _ in GROWTH_EXCEPTIONS if t == panel]
+    return [a for cond in conds for a in cond.atoms if isinstance(a, Cmp) and a.lhs.name == "v"]
+
+
+def _flags(panel: str) -> list[str]:
+    return sorted({a.name for r in PANEL_RULES[panel] for a in r.when.atoms if isinstance(a, Flag)})
+
+
+#: States of the velocity-dependent flags tried at preparation (the Exp 18 polygon: outside/inside/below).
+_FLAG_STATES = ({"exp18_inside": False, "exp18_below": False}, {"exp18_inside": True, "exp18_below": False}, {"exp18_inside": False, "exp18_below": True})
+
+
+class _BreakpointTable:
+    """For each pair, the velocities at which its outcome can change, and the outcome between them.
+
+    Every condition on v in a rule table is ``v op t`` with a threshold t of
+    the pair; written as ``v >= b`` (b = t, or the next float above t for
+    ``v > t`` and ``v <= t``), it is true exactly from a breakpoint b on.
+    Sorted, the K breakpoints of a pair cut the velocity axis into K + 1
+    intervals on each of which every condition, and so the outcome, is
+    constant.  The outcome of interval j is computed once, by evaluating the
+    rule table (:func:`~dustmap.model.panels.evaluate_panel`, the same code as
+    classify) at the interval's lowest velocity; breakpoints with the same
+    outcome on both sides are dropped.  A call counts the breakpoints at or
+    below v and looks the outcome up: exact by construction.  The Exp 18
+    polygon's flags depend on log10 v and are not breakpoints: pairs whose
+    outcome depends on them (light pC masses inside the polygon's mass span)
+    count the polygon crossings per call (:func:`~dustmap.model.physics.exp18_count`,
+    as classify) and pick among the outcomes tabulated for each flag state.
+    """
+
+    def __init__(self, mp, mt, phip, phit, ctype, p):
+        n = mp.size
+        self.p, self.n = p, n
+        combos: dict[tuple, int] = {}
+        parts = []
+        for code, panel in enumerate(TYPES):
+            idx = np.flatnonzero(ctype == code)
+            if idx.size:
+                parts.append((idx, self._panel(panel, code, PanelInputs(mp[idx], mt[idx], None, phip[idx], phit[idx], p), combos)))
+        if len(combos) > 127:
+            raise NotImplementedError("more than 127 distinct outcomes")  # pragma: no cover
+        k = self.k = max([part[0].shape[0] for _, part in parts], default=0)
+        self.bp = np.full((k, n), np.inf)
+        codes_all = np.zeros((n, k + 1), dtype=np.intp)
+        self.prob = np.ones(n)
+        flags = []
+        for idx, (bp, codes, prob, fl) in parts:
+            kk = bp.shape[0]
+            self.bp[:kk, idx] = bp
+            codes_all[idx, : kk + 1] = codes[0]
+            codes_all[idx, kk + 1 :] = codes[0][:, -1:]
+            self.prob[idx] = prob
+            if fl is not None:
+                sel, c = fl
+                full = np.concatenate([codes[:, sel], np.repeat(codes[:, sel, -1:], k - kk, axis=2)], axis=2)
+                flags.append((idx[sel], full.transpose(1, 0, 2).reshape(sel.size, -1), c))
+        # a combo code -> (label, alt, growth, alt_growth)
+        table = np.zeros((128, 4), dtype=np.int8)
+        for key, i in combos.items():
+            table[i] = key
+        self.luts = tuple(table[:, i].copy() for i in range(4))  # label, alt, growth, alt_growth
+        # per pair and interval: label, alt, growth, alt_growth (flat, row i = pair i)
+        self.tables = tuple(lut.take(codes_all).reshape(-1) for lut in self.luts)
+        self.base = np.arange(min(n, CHUNK), dtype=np.intp) * (k + 1)
+        self.flags = [(f, codes.reshape(-1), self.bp[:, f].copy(), c) for f, codes, c in flags]
+
+    def _panel(self, panel, code, c, combos):
+        """Breakpoints (K, n), codes (states, n, K + 1), pair probability and the flag pairs of one panel."""
+        n = c.mp.size
+        atoms = {(a.op, a.rhs.kind, a.rhs.name): a for a in _velocity_atoms(panel)}.values()  # each comparison once
+        bps = []
+        for a in atoms:
+            t = np.broadcast_to(np.asarray(a.rhs.value(c), dtype=float), (n,))
+            bps.append(t if a.op in (">=", "<") else np.nextafter(t, np.inf))
+        bp = np.sort(np.array(bps).reshape(len(bps), n), axis=0)
+        reps = [np.full(n, _VLO)] + [np.clip(b, _VLO, _VHI) for b in bp]
+        flags = _flags(panel)
+        states = _FLAG_STATES if flags else ({},)
+        codes = np.empty((len(states), n, len(reps)), dtype=np.int8)
+        prob = np.ones(n)
+        for j, vrep in enumerate(reps):
+            for s, state in enumerate(states):
+                cs = c.with_velocity(vrep)
+                cs.__dict__.update({f: np.full(n, state[f]) for f in flags})
+                lab, alt, pl = evaluate_panel(panel, cs)
+                g, ag = label_growth(lab, code, vrep, self.p), label_growth(alt, code, vrep, self.p)
+                keys = zip(lab.tolist(), alt.tolist(), g.tolist(), ag.tolist())
+                codes[s, :, j] = [combos.setdefault(key, len(combos)) for key in keys]
+                isprob = alt >= 0
+                if np.any(isprob & (prob != 1.0) & (prob != pl)):
+                    raise NotImplementedError(f"panel {panel}: a pair with two different probabilities")  # pragma: no cover
+                prob = np.where(isprob, pl, prob)
+        fl = None
+        if flags:
+            c.exp18_edges  # noqa: B018 - velocity-independent, computed once
+            spans = np.zeros(n, dtype=bool)
+            for sp, _ in c.exp18_edges:
+                spans |= sp
+            sel = np.flatnonzero(spans & np.any(codes != codes[:1], axis=(0, 2)))
+            codes[:, ~spans] = codes[0, ~spans]  # no polygon edge at this mass: never inside or below
+            if sel.size:
+                csub = PanelInputs(c.mp[sel], c.mt[sel], None, c.phip[sel], c.phit[sel], self.p)
+                csub.__dict__["exp18_edges"] = [(sp[sel], x[sel]) for sp, x in c.exp18_edges]
+                fl = (sel, csub)
+        return (*_merge(bp, codes), prob, fl)
+
+    def classify(self, v, label, alt, prob, growth, alt_growth) -> None:
+        """Fill the output arrays (flat) for the flat velocities ``v``."""
+        size = min(self.n, CHUNK)
+        j, idx, tmp = np.empty(size, dtype=np.int8), np.empty(size, dtype=np.intp), np.empty(size, dtype=bool)
+        for s in range(0, self.n, CHUNK):
+            e = min(s + CHUNK, self.n)
+            m = e - s
+            jj, ii, tt, vv = j[:m], idx[:m], tmp[:m], v[s:e]
+            jj[...] = 0
+            for r in range(self.k):  # number of breakpoints at or below v
+                np.greater_equal(vv, self.bp[r, s:e], out=tt)
+                jj += tt
+            np.add(self.base[:m], jj, out=ii)
+            ii += s * (self.k + 1)
+            for table, arr in zip(self.tables, (label, alt, growth, alt_growth)):
+                np.take(table, ii, out=arr[s:e])
+            pr = prob[s:e]
+            pr.fill(1.0)
+            np.copyto(pr, self.prob[s:e], where=np.greater_equal(alt[s:e], 0, out=tt))
+        for f, codes, bp, c in self.flags:
+            self._flag_pairs(f, codes, bp, c, v, label, alt, prob, growth, alt_growth)
+
+    def _fill(self, code, at, label, alt, prob, growth, alt_growth) -> None:
+        code = code.astype(np.intp)
+        for lut, arr in zip(self.luts, (label, alt, growth, alt_growth)):
+            arr[at] = lut.take(code)
+        prob[at] = np.where(self.luts[1].take(code) >= 0, self.prob[at], 1.0)
+
+    def _flag_pairs(self, f, codes, bp, c, v, label, alt, prob, growth, alt_growth) -> None:
+        """Pairs whose outcome depends on the Exp 18 polygon: count the crossings at log10 v, as classify does."""
+        vf = v[f]
+        j = np.zeros(f.size, dtype=np.intp)
+        for r in range(self.k):
+            j += vf >= bp[r]
+        n = ph.exp18_count(c.exp18_edges, np.log10(vf))  # the count of PanelInputs.exp18_crossings
+        state = np.where(n % 2 == 1, 1, np.where((n > 0) & (n % 2 == 0), 2, 0))
+        self._fill(codes.take((np.arange(f.size) * 3 + state) * (self.k + 1) + j), f, label, alt, prob, growth, alt_growth)
+
+
+def _merge(bp, codes):
+    """Drop the breakpoints with the same outcome (in every flag state) on both sides; pad with +inf."""
+    keep = np.any(codes[:, :, 1:] != codes[:, :, :-1], axis=0).T  # (K, n)
+    kk = int(keep.sum(axis=0).max(initial=0))
+    order = np.argsort(~keep, axis=0, kind="stable")[:kk]  # kept breakpoints first, in order
+    new_bp = np.take_along_axis(np.where(keep, bp, np.inf), order, axis=0)
+    after = np.take_along_axis(codes[:, :, 1:], order.T[None], axis=2)  # code right of each kept breakpoint
+    new_codes = np.concatenate([codes[:, :, :1], after], axis=2)
+    return new_bp, new_codes
