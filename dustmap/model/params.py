@@ -1,9 +1,10 @@
-"""Parameter sets: each parameter declared once, named sets, loading, validation and overrides.
+"""Parameter sets: the generated :class:`Params`, named sets, loading, validation and overrides.
 
-Every parameter of the model is declared once in :data:`PARAMETERS` (name,
-kind, CGS unit, bounds, meaning and source); the immutable :class:`Params`
-class is generated from that declaration, and so are the validation, the
-unit check of parameter files and the ``--set`` completion.
+Every parameter of the model is declared once in
+:data:`dustmap.model.parameters.PARAMETERS` (name, kind, CGS unit, bounds,
+meaning and source); the immutable :class:`Params` class is generated from
+that declaration here, and so are the validation and the unit check of
+parameter files.
 
 Named parameter sets are YAML files shipped with the package (the top-level
 ``configs/`` folder of a checkout, ``dustmap/configs/`` inside a wheel):
@@ -25,12 +26,13 @@ from __future__ import annotations
 import functools
 import math
 import re
-from dataclasses import dataclass, field, make_dataclass
+from dataclasses import field, make_dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load
+from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load, short, yaml_error_text
+from .parameters import PARAM_SPECS, PARAMETERS, POS, ParamSpec
 
 __all__ = [
     "Params",
@@ -51,109 +53,6 @@ class ParameterError(ValueError):
     """A parameter file or override is malformed or out of range."""
 
 
-# bounds: (lo, hi, lo_inclusive, hi_inclusive)
-_POS = (0.0, math.inf, False, False)  # > 0
-_FRAC = (0.0, 1.0, False, True)  # (0, 1]
-_NEG = (-math.inf, 0.0, False, False)  # < 0
-_NONNEG = (0.0, math.inf, True, False)  # >= 0
-_GE1 = (1.0, math.inf, True, False)  # >= 1
-_UNIT = (0.0, 1.0, True, True)  # [0, 1]
-
-
-@dataclass(frozen=True)
-class ParamSpec:
-    """Declaration of one parameter.
-
-    Attributes
-    ----------
-    name : str
-    kind : str
-        ``"float"``, ``"floats"`` (a list of >= 3 positive numbers) or ``"choice"``.
-    unit : str
-        CGS unit as written in parameter files (``"1"``: dimensionless;
-        ``""``: a choice).
-    doc : str
-        Meaning and the place in the paper (or docs/model.md decision).
-    bounds : tuple
-        (lo, hi, lo_inclusive, hi_inclusive) for floats.
-    choices : tuple of str
-        Allowed values of a choice.
-    """
-
-    name: str
-    kind: str
-    unit: str
-    doc: str
-    bounds: tuple = _POS
-    choices: tuple = ()
-
-
-def _f(name, unit, doc, bounds=_POS):
-    return ParamSpec(name, "float", unit, doc, bounds)
-
-
-#: Every parameter, in file order.
-PARAMETERS: tuple[ParamSpec, ...] = (
-    # Table 2: monomer-grain properties
-    _f("a0", "cm", "monomer radius (Table 2)"),
-    _f("m0", "g", "monomer mass (Table 2; used in the erosion laws, D4)"),
-    _f("rho0", "g cm^-3", "monomer material density (Table 2)"),
-    _f("E0", "erg", "surface energy term of Eq. S2_threshold (Table 2)"),
-    _f("F_roll", "dyn", "rolling force (Table 2; E_roll = pi/2 a0 F_roll)"),
-    # Table 2: aggregate properties
-    _f("epsilon", "1", "coefficient of restitution (Table 2; D5)", _FRAC),
-    _f("G", "dyn cm^-2", "shear modulus of Eq. S2_threshold (Table 2)"),
-    _f("T", "dyn cm^-2", "tensile strength of Eq. centrifugal (Table 2)"),
-    _f("phi_c", "1", "critical filling factor: porous below, compact at or above (Sect. 4)", _FRAC),
-    _f("r_m", "1", "critical mass ratio: different-sized if m_t > r_m m_p (Table 2, Sect. 4)", _GE1),
-    _f("gamma", "cm^2 s g^-1", "penetration coefficient, Eq. penetration_depth"),
-    _f("E_t", "erg", "crater energy scale, Eq. S3_crater_volume"),
-    _f("E_min", "erg", "minimum energy for deep penetration, Eq. S3_threshold_porous_2"),
-    _f("phi_1", "1", "low-pressure filling factor, Eq. guettler_compr_curve", _FRAC),
-    _f("phi_2", "1", "high-pressure filling factor, Eq. guettler_compr_curve", _FRAC),
-    _f("Delta", "1", "width of the compression curve, Eq. guettler_compr_curve"),
-    _f("p_m", "dyn cm^-2", "mid pressure of the compression curve, Eq. guettler_compr_curve"),
-    _f("f_c", "1", "scale of phi_max, Eq. B1_phi_max_scale", _FRAC),
-    _f("nu_0", "1", "e-folding collision number at 20 cm/s, Eq. weidling_ff_increase"),
-    _f("lambda_frag", "1", "fragment size power-law index, n(a) ~ a^lambda (Sect. 3 F1)", (-4.0, 0.0, False, False)),
-    # fixed numbers of the text
-    _f("s1_energy_factor", "1", "hit-and-stick below this many E_roll (Sect. 3 S1)"),
-    _f("v_frag", "cm s^-1", "fragmentation threshold, Eq. canonic_frag_threshold"),
-    _f("v_erosion_porous", "cm s^-1", "erosion onset of a porous target (Sect. 3 F2)"),
-    _f("v_erosion_compact", "cm s^-1", "erosion onset of a compact target, Eq. 25ms"),
-    _f("erosion_porous_coeff", "1", "coefficient of Eq. mass_loss_erosion_porous (6/80)"),
-    _f("erosion_compact_coeff", "1", "coefficient of Eq. mass_loss_erosion_compact (8/550)"),
-    _f("erosion_mass_index", "1", "mass exponent of Eqs. mass_loss_erosion_porous/compact", _NONNEG),
-    _f("v_erosion_ref", "cm s^-1", "reference velocity of the erosion laws (100 cm/s)"),
-    _f("mu_v_ref", "cm s^-1", "reference velocity of Eqs. mu_v_exp and mu_v_ag-ag (100 cm/s)"),
-    _f("mu_exp_index", "1", "exponent of Eq. mu_v_exp (porous projectile on solid target)", _NEG),
-    _f("mu_agag_index", "1", "exponent of Eq. mu_v_ag-ag (aggregate-aggregate)", _NEG),
-    _f("s4_transfer_fraction", "1", "fraction of m_p transferred in S4 (Sect. 2.2.1, 2.3 %)", (0.0, 1.0, True, False)),
-    _f("compaction_factor", "1", "compaction of transferred mass in phi (Sects. 3, 5: 1.5)", _GE1),
-    _f("p_frag_b1", "1", "breakup probability inside B1 (Sect. 3 B1)", _UNIT),
-    _f("v_ref_weidling", "cm s^-1", "reference velocity of nu(v), Eq. weidling_ff_increase"),
-    _f("nu_index", "1", "exponent of nu(v), Eq. weidling_ff_increase (-4/5)", _NEG),
-    _f("f3_a", "1", "constant of Eqs. F3_vol_trans / F3_mass_trans"),
-    _f("f3_b", "s cm^-1", "velocity slope of Eqs. F3_vol_trans / F3_mass_trans"),
-    _f("ormel_exponent", "1", "exponent of Eq. porosity_S1 (Ormel et al. 2007)", _NONNEG),
-    _f("pP_s2_mass_max", "g", "pP: S2 below this projectile mass (Sect. 4 pP)"),
-    _f("pP_b2_mass_min", "g", "pP: B2 above this projectile mass (Sect. 4 pP)"),
-    _f("pC_s4_mass_min", "g", "pC: S4 above 100 cm/s from this projectile mass (Sect. 4 pC)"),
-    _f("exp4_mass_max", "g", "Exp 4 region: S2 with compaction up to this mass (Sect. 4 pC)"),
-    _f("exp4_v_max", "cm s^-1", "Exp 4 region: up to this velocity (Sect. 4 pC)"),
-    _f("exp18_p_stick", "1", "sticking probability inside the Exp 18 polygon (Sect. 4 pC)", _UNIT),
-    ParamSpec("exp18_polygon_v", "floats", "cm s^-1", "Exp 18 polygon vertices, velocities (Sect. 2.2.2)"),
-    ParamSpec("exp18_polygon_m", "floats", "g", "Exp 18 polygon vertices, masses (Sect. 2.2.2)"),
-    # interpretations (docs/model.md)
-    ParamSpec("s2_phi", "choice", "", "phi in E_cont of Eq. S2_threshold (D3)", choices=("min", "projectile", "target", "mean")),
-    ParamSpec("b1_breakup_body", "choice", "", "body that breaks in a B1 breakup (D10)", choices=("weaker", "target", "projectile")),
-    ParamSpec(
-        "f3_transfer_basis", "choice", "", "reading of Eq. F3_mass_trans (D7)", choices=("compact_volume", "porous_mass")
-    ),
-)
-
-#: name -> ParamSpec.
-PARAM_SPECS: dict[str, ParamSpec] = {s.name: s for s in PARAMETERS}
 
 #: Schema tag of parameter files (optional in user files; checked when present).
 SCHEMA = "dustmap-params/1"
@@ -190,16 +89,64 @@ def _as_dict(self) -> dict[str, Any]:
     return {k: getattr(self, k) for k in PARAM_SPECS}
 
 
+def _with_origin(params, name: str, overrides: Mapping[str, Any]):
+    """``params`` with its recorded origin: the set's name (or file) and the overrides on top of it."""
+    import dataclasses
+
+    return dataclasses.replace(params, name=name, overrides=tuple(sorted(overrides.items())))
+
+
 def _replace(self, **overrides: Any):
-    """Return a validated copy with ``overrides`` applied."""
-    return _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    """Return a validated copy with ``overrides`` applied (recorded in :meth:`identity`)."""
+    new = _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    return _with_origin(new, self.name, {**dict(self.overrides), **{k: getattr(new, k) for k in overrides}})
+
+
+def _digest(self) -> str:
+    """``"sha256:<hex>"`` of the effective values: two sets with equal values have equal digests.
+
+    Canonical JSON of :meth:`as_dict` (sorted keys, floats as their shortest
+    round-trip repr, tuples as lists); independent of the file, its comments,
+    units or the order of keys.
+    """
+    import hashlib
+    import json
+
+    text = json.dumps({k: list(v) if isinstance(v, tuple) else v for k, v in self.as_dict().items()}, sort_keys=True, allow_nan=False)
+    return "sha256:" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _identity(self) -> dict[str, Any]:
+    """What an output records about the set: ``{"name", "overrides", "digest"}`` (JSON-able).
+
+    ``name`` is the shipped set's name or the file's path as given;
+    ``overrides`` the values changed on top of it (``--set``, ``--rm``,
+    :meth:`replace`); ``digest`` identifies the effective values.
+    """
+    return {
+        "name": self.name,
+        "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in self.overrides},
+        "digest": self.digest(),
+    }
 
 
 Params = make_dataclass(
     "Params",
-    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS] + [("source", str, field(default="<defaults>", compare=False))],
+    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS]
+    + [
+        ("source", str, field(default="<defaults>", compare=False)),
+        ("name", str, field(default="<defaults>", compare=False)),
+        ("overrides", tuple, field(default=(), compare=False)),
+    ],
     frozen=True,
-    namespace={"kappa": property(_kappa), "as_dict": _as_dict, "replace": _replace, "__doc__": _params_doc()},
+    namespace={
+        "kappa": property(_kappa),
+        "as_dict": _as_dict,
+        "replace": _replace,
+        "digest": _digest,
+        "identity": _identity,
+        "__doc__": _params_doc(),
+    },
 )
 Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pickling looks the class up here
 
@@ -210,18 +157,22 @@ Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pi
 def _check_keys(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
     unknown = sorted(set(mapping) - set(PARAM_SPECS))
     if unknown:
-        raise ParameterError(f"{where}: unknown parameter key '{unknown[0]}'")
+        raise ParameterError(f"{where}: unknown parameter key {short(unknown[0])}")
     return dict(mapping)
 
 
 def _coerce_float(key: str, value: Any, where: str) -> float:
+    """A number (int, float, or decimal text: :func:`dustmap.io.yamlfile.parse_number`), finite."""
     if isinstance(value, str):
         value = parse_number(value) if parse_number(value) is not None else value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {value!r}")
-    value = float(value)
+        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {short(value)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer too large for a float
+        value = math.inf
     if not math.isfinite(value):
-        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {short(value)}")
     return value
 
 
@@ -230,7 +181,7 @@ def _check_bounds(key: str, value: float, bounds: tuple, where: str) -> None:
     ok_lo = value >= lo if lo_inc else value > lo
     ok_hi = value <= hi if hi_inc else value < hi
     if not (ok_lo and ok_hi):
-        if bounds == _POS:
+        if bounds == POS:
             raise ParameterError(f"{where}: parameter '{key}' must be > 0, got {value:g}")
         lo_s = ("[" if lo_inc else "(") + f"{lo:g}"
         hi_s = f"{hi:g}" + ("]" if hi_inc else ")")
@@ -252,7 +203,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
         return v
     if spec.kind == "floats":
         if not isinstance(value, (list, tuple)):
-            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {value!r}")
+            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {short(value)}")
         vals = tuple(_coerce_float(key, x, where) for x in value)
         if len(vals) < 3:
             raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
@@ -260,7 +211,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
             _check_bounds(key, x, spec.bounds, where)
         return vals
     if not isinstance(value, str) or value not in spec.choices:
-        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {short(value)}")
     return value
 
 
@@ -286,7 +237,7 @@ def _check_units(raw: Mapping[str, Any], where: str) -> None:
             unit = PARAM_SPECS[key].unit
             if str(entry["unit"]).strip() != unit:
                 raise ParameterError(
-                    f"{where}: parameter '{key}' is given in {entry['unit']!r} but dustmap expects "
+                    f"{where}: parameter '{key}' is given in {short(entry['unit'])} but dustmap expects "
                     f"{unit!r} (CGS; convert the value)"
                 )
 
@@ -340,24 +291,24 @@ def _read_parameters(path: Path) -> dict[str, Any]:
     if extra:
         raise ParameterError(f"{where}: unknown top-level key '{extra[0]}'")
     if "schema" in doc and doc["schema"] != SCHEMA:
-        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {doc['schema']!r}")
+        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {short(doc['schema'])}")
     pars = doc.get("parameters")
     if not isinstance(pars, dict):
         raise ParameterError(f"{where}: 'parameters' must be a mapping")
     return pars
 
 
-def _load_file(path: Path):
+def _load_file(path: Path, name: str | None = None):
     raw = _read_parameters(path)
     _check_keys(raw, str(path))
     _check_units(raw, str(path))
-    return _build(raw, str(path))
+    return _with_origin(_build(raw, str(path)), str(path) if name is None else name, {})
 
 
 @functools.lru_cache(maxsize=None)
 def _load_named(name: str):
     """A shipped set, read and validated once per process (Params is immutable)."""
-    return _load_file(params_path(name))
+    return _load_file(params_path(name), name)
 
 
 def _is_set_name(source: str | Path) -> bool:
@@ -371,8 +322,8 @@ def _parse_override_value(key: str, value: Any) -> Any:
 
         try:
             parsed = safe_yaml_load(value)
-        except yaml.YAMLError:
-            raise ParameterError(f"--set: cannot parse value for '{key}': {value!r}") from None
+        except yaml.YAMLError as exc:
+            raise ParameterError(f"--set: cannot parse value for '{key}': {short(value)}{yaml_error_text(exc)}") from None
         if parsed is None:
             raise ParameterError(f"--set: empty value for '{key}'")
         return parsed
@@ -398,6 +349,7 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
     -------
     Params
         Shipped sets are read once per process and shared (Params is immutable).
+        ``params.identity()`` says where the values came from and their digest.
 
     Raises
     ------
@@ -416,7 +368,8 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
         ov = {k: _parse_override_value(k, v) for k, v in ov.items()}
         for k in ov:  # validate overrides with their own origin in the message
             _validate_one(k, ov[k], "--set")
-        params = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        new = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        params = _with_origin(new, params.name, {k: getattr(new, k) for k in ov})
     return params
 
 
@@ -425,10 +378,10 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
-            raise ParameterError(f"--set: expected KEY=VALUE, got {item!r}")
+            raise ParameterError(f"--set: expected KEY=VALUE, got {short(item)}")
         k, v = item.split("=", 1)
         k = k.strip()
         if k not in PARAM_SPECS:
-            raise ParameterError(f"--set: unknown parameter key '{k}'")
+            raise ParameterError(f"--set: unknown parameter key {short(k)}")
         out[k] = v.strip()
     return out
