@@ -51,6 +51,7 @@ def run(ctx: Context) -> dict:
         "classify": thr_c,
         "outcome": thr_o,
         "oracle_per_second": ctx.results["oracle"]["per_second"],
+        "scalar_per_second": ctx.results.get("single", {}).get("scalar_per_second"),
         "peak_per_second": peak,
         "peak_batch": max(thr_c, key=lambda r: r["per_second"])["batch"],
         "overhead_per_call_s": thr_c[0]["seconds_per_call"],

@@ -94,6 +94,9 @@ def _throughput_panel(ax2, thr: dict, targets: dict | None) -> None:
         rows = thr.get(key) or []
         if rows:
             ax2.plot([r["batch"] for r in rows], [r["per_second"] for r in rows], marker="o", ms=3.5, lw=1.3, color=color, label=lab)
+    if thr.get("scalar_per_second"):
+        ax2.plot([1], [thr["scalar_per_second"]], marker="*", ms=9, ls="none", color=C_RASTER,
+                 label="dustmap.classify, one collision of Python floats (scalar path)")
     if thr.get("oracle_per_second"):
         ax2.axhline(thr["oracle_per_second"], color="0.35", ls="--", lw=1.0, label="scalar oracle (tests/oracle.py)")
     for key, color in (("classify", C_RASTER), ("outcome", C_OUTCOME)):

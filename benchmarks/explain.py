@@ -130,8 +130,43 @@ def _startup_ratio(res: dict) -> str:
     )
 
 
+def _single(res: dict) -> str:
+    s = res["single"]
+    t = s["per_call_s"]
+    return (
+        f"One collision per call, Python floats, {s['n']} collisions of the sample, the loops taking turns: oracle "
+        f"{t['oracle'] * 1e6:.2f} us, `classify` {t['classify'] * 1e6:.2f} us ({s['classify_vs_oracle']:.2f}x), "
+        f"`outcome` {t['outcome'] * 1e6:.2f} us ({s['outcome_vs_oracle']:.2f}x), `classify` without params "
+        f"{t['classify_default'] * 1e6:.2f} us ({s['default_vs_explicit']:.2f}x).  The scalar path "
+        "(dustmap/model/scalar.py) runs the compiled rule table of the collision's own panel with early exit and "
+        "thresholds in `math`; what remains above the oracle is the price of the result objects (a Classification "
+        "of 14 numpy scalars costs ~1 us to make; an Outcome adds three Products with two (3,) arrays each, "
+        "~1.5 us each) and of the bit-identical products (numpy's transcendental functions on floats, ~150 ns a call)."
+    )
+
+
+def _pairs(res: dict) -> str:
+    q = res["pairs"]
+    t = q["per_pair_s"]
+    d = q["dustpy"]
+    return (
+        f"{q['n']:.0e} pairs of the sample prepared in {q['prepare_s']:.2f} s (at most {q['breakpoints_max']} velocity "
+        f"breakpoints per pair; {q['polygon_pairs']} pairs count Exp 18 polygon crossings per call); full `classify` "
+        f"{t['classify'] * 1e9:.1f} ns per collision, `Pairs.classify(v, out=)` {t['pairs'] * 1e9:.1f} ns: "
+        f"{q['ratio']:.3f}x.  DustPy-shaped ({d['pairs']} pairs, {d['steps']} steps): {d['ns_per_pair_step']:.1f} ns per "
+        f"pair and step against {d['classify_ns_per_pair_step']:.1f} ns for classify.  A call is a few whole-array "
+        "numpy passes per chunk (one comparison per breakpoint, four table look-ups, the probability); at 1e6 pairs it "
+        "streams ~90 bytes per pair (breakpoints, tables, outputs), so it is bound by memory traffic and numpy's "
+        "per-pass cost, not by arithmetic."
+    )
+
+
 #: target key -> explanation function.
 EXPLAIN = {
+    "single_classify_vs_oracle": _single,
+    "single_outcome_vs_oracle": _single,
+    "default_params_overhead": _single,
+    "pairs_vs_classify": _pairs,
     "classify_throughput": _classify_throughput,
     "classify_vs_scalar": _classify_vs_scalar,
     "outcome_throughput": _outcome_throughput,

@@ -51,6 +51,7 @@ from benchmarks import (  # noqa: E402
     bench_memory,
     bench_outcome,
     bench_scaling,
+    bench_speed,
     chart,
     common,
     profiles,
@@ -125,6 +126,8 @@ STEPS = (
     ("classify", bench_classify.run_classify),
     ("oracle", bench_classify.run_oracle),
     ("outcome", bench_outcome.run),
+    ("single", bench_speed.run_single),
+    ("pairs", bench_speed.run_pairs),
     ("memory", bench_memory.run),
     ("panels", bench_maps.run_panels),
     ("map_all", bench_maps.run_map_all),
@@ -144,6 +147,10 @@ TARGETS = {
     "panel_2000": (0.1, "max", "s", "one panel at 2000 x 2000 (slowest of the eight)", lambda r: r["panels"]["slowest_median_s"]),
     "map_all_png": (3.0, "max", "s", "`dustmap map --all` to PNG, wall incl. start-up", lambda r: r["map_all"]["median_s"]),
     "startup_ratio": (1.5, "max", "x", "CLI start-up / `python -c \"import numpy, click, yaml, rich\"` (worst case)", lambda r: r["startup"]["worst_ratio"]),
+    "single_classify_vs_oracle": (1.0, "max", "x", "`classify` of one collision (Python floats) / scalar oracle", lambda r: r["single"]["classify_vs_oracle"]),
+    "single_outcome_vs_oracle": (3.0, "max", "x", "`outcome` with all products of one collision / scalar oracle", lambda r: r["single"]["outcome_vs_oracle"]),
+    "default_params_overhead": (1.2, "max", "x", "one `classify` call without `params` / with it", lambda r: r["single"]["default_vs_explicit"]),
+    "pairs_vs_classify": (0.1, "max", "x", "`Pairs.classify` of 1e6 prepared pairs / full `classify`", lambda r: r["pairs"]["ratio"]),
 }
 
 

@@ -23,6 +23,10 @@ TARGETS = (
     "panel_2000",
     "map_all_png",
     "startup_ratio",
+    "single_classify_vs_oracle",
+    "single_outcome_vs_oracle",
+    "default_params_overhead",
+    "pairs_vs_classify",
 )
 
 

@@ -14,7 +14,7 @@ import dustmap
 from dustmap import InputError, Pairs, classify, outcome
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from benchmarks.run import make_sample  # noqa: E402
+from benchmarks.common import make_sample  # noqa: E402
 
 
 def assert_same_classification(a, b):

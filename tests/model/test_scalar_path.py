@@ -25,7 +25,7 @@ from dustmap.model import xmath as xm
 from dustmap.model.panels import PanelInputs
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from benchmarks.run import make_sample  # noqa: E402
+from benchmarks.common import make_sample  # noqa: E402
 
 CFIELDS = ("ctype", "label", "alt_label", "p_label", "growth", "alt_growth", "breakup_is_target", "first_is_projectile", "mp", "mt", "phip", "phit", "v")
 PFIELDS = ("mass", "phi", "frag_mass", "frag_largest", "frag_phi", "mass_transferred", "mass_eroded", "target_mass_change")
