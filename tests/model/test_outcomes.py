@@ -37,9 +37,13 @@ def test_every_label_has_products_and_equations(params):
 
 
 def test_rule_tables_are_rule_records_naming_registered_labels(params):
+    # the tables are data (dustmap.model.conditions); every condition evaluates on PanelInputs
+    from dustmap.model.conditions import ALWAYS
+
     c = PanelInputs(np.array([1e-3]), np.array([1.0]), np.array([10.0]), 0.15, 0.64, params)
-    for panel, rules_of in PANEL_RULES.items():
-        rules = rules_of(c)
+    for panel, rules in PANEL_RULES.items():
         assert all(isinstance(r, Rule) for r in rules), panel
         assert all(r.label in LABELS and (r.alt is None or r.alt in LABELS) for r in rules), panel
-        assert rules[-1].when is True, panel  # every table ends with a catch-all
+        assert rules[-1].when is ALWAYS, panel  # every table ends with a catch-all
+        for r in rules:
+            np.asarray(r.when.array(c), dtype=bool)
