@@ -249,8 +249,11 @@ class _BreakpointTable:
                 cs.__dict__.update({f: np.full(n, state[f]) for f in flags})
                 lab, alt, pl = evaluate_panel(panel, cs)
                 g, ag = label_growth(lab, code, vrep, self.p), label_growth(alt, code, vrep, self.p)
-                keys = zip(lab.tolist(), alt.tolist(), g.tolist(), ag.tolist())
-                codes[s, :, j] = [combos.setdefault(key, len(combos)) for key in keys]
+                lab32, alt32, g32, ag32 = (x.astype(np.int32) + 1 for x in (lab, alt, g, ag))
+                packed = ((lab32 * 32 + alt32) * 32 + g32) * 32 + ag32  # each code in -1..30
+                uniq, inverse = np.unique(packed, return_inverse=True)
+                ids = [combos.setdefault(_unpack(int(u)), len(combos)) for u in uniq]
+                codes[s, :, j] = np.asarray(ids, dtype=np.int8)[inverse]
                 isprob = alt >= 0
                 if np.any(isprob & (prob != 1.0) & (prob != pl)):
                     raise NotImplementedError(f"panel {panel}: a pair with two different probabilities")  # pragma: no cover
@@ -306,6 +309,11 @@ class _BreakpointTable:
         n = ph.exp18_count(c.exp18_edges, np.log10(vf))  # the count of PanelInputs.exp18_crossings
         state = np.where(n % 2 == 1, 1, np.where((n > 0) & (n % 2 == 0), 2, 0))
         self._fill(codes.take((np.arange(f.size) * 3 + state) * (self.k + 1) + j), f, label, alt, prob, growth, alt_growth)
+
+
+def _unpack(u: int) -> tuple[int, int, int, int]:
+    """(label, alt, growth, alt_growth) from the packed key of _BreakpointTable._panel."""
+    return (u >> 15) - 1, ((u >> 10) & 31) - 1, ((u >> 5) & 31) - 1, (u & 31) - 1
 
 
 def _merge(bp, codes):
