@@ -255,9 +255,44 @@ def _accuracy_summary(res: dict) -> list[str]:
     return ["**Reading the chart.**", " ".join(_summary_methods(res) + _summary_errors(res)), ""]
 
 
+def _speed_md(res: dict) -> list[str]:
+    """Issue 9, model side: the scalar path, prepared pairs and the compiled kernel (not shipped)."""
+    if "single" not in res or "pairs" not in res:
+        return []
+    s, q = res["single"], res["pairs"]
+    return [
+        "## Single collisions, prepared pairs, compiled kernel",
+        "",
+        f"* **Scalar path** (`dustmap/model/scalar.py`, docs/model.md Sect. 8): `classify` of one collision of Python "
+        f"floats {s['per_call_s']['classify'] * 1e6:.2f} us against the oracle's {s['per_call_s']['oracle'] * 1e6:.2f} us "
+        f"({s['classify_vs_oracle']:.2f}x); `outcome` {s['outcome_vs_oracle']:.2f}x; without `params` "
+        f"{s['default_vs_explicit']:.2f}x of with.  Before this work (same machine, earlier run): 42-93x and 165-590x.  "
+        "Results are bit-identical to the batch path (labels, probabilities and every product; tested).  The fields "
+        "are numpy scalars, not 0-d arrays: same dtype, shape (), ndim 0 and behaviour in every documented use "
+        "(tests/model/test_scalar_path.py), 80 ns each to make instead of 200 ns.  What keeps the ratios above the "
+        "targets is Python object cost, not the model: a Classification holds 14 numpy scalars (~1 us to make); an "
+        "Outcome three Products with two (3,) arrays each (~0.25 us per array), and the products call numpy's "
+        "transcendental functions on floats (~150 ns a call against ~30 ns for `math`) to stay bit-identical.",
+        f"* **Prepared pairs** (`dustmap.Pairs`, docs/grid-codes.md): preparing {q['n']:.0e} pairs "
+        f"{q['prepare_s']:.2f} s; `Pairs.classify(v, out=)` {q['ratio']:.3f}x of a full `classify` of the same "
+        f"collisions; DustPy-shaped ({q['dustpy']['pairs']} pairs) {q['dustpy']['ns_per_pair_step']:.1f} ns per pair and "
+        f"step (was 290 ns before the work, {q['dustpy']['classify_ns_per_pair_step']:.1f} ns with `classify` now).  "
+        "Exact by construction (breakpoints, docs/grid-codes.md).  The remaining cost is memory traffic "
+        "(~90 bytes per pair and call: the sorted breakpoints, the outcome tables, the outputs and the copy of v) "
+        "and numpy's per-pass cost; the 0.1x target would need a compiled pass (comparisons and look-ups only, so "
+        "exact without any floating-point argument).",
+        "* **Compiled kernel** (numba, issue item 3): not shipped in this branch.  The design that can be made exact "
+        "is the one the scalar path uses: thresholds with SIMD-friendly arithmetic, every comparison with an "
+        "approximate threshold guarded by a relative band of 1e-12 (the kernel's and numpy's thresholds differ by "
+        "a few tens of ulp), and the guarded, Exp 18 and P_stick collisions recomputed by the numpy path.  Not "
+        "built and not measured here, so no speed-up is claimed.",
+        "",
+    ]
+
+
 def render_markdown(res: dict) -> str:
     """The whole of docs/performance.md."""
-    L = _head(res) + _measured(res) + _where(res)
+    L = _head(res) + _measured(res) + _where(res) + _speed_md(res)
     if "accuracy" in res:
         L.extend(_accuracy_md(res))
     return "\n".join(L).rstrip() + "\n"

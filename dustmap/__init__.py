@@ -18,7 +18,6 @@ from .model.classify import Classification, InputError, classify
 from .model.collision_types import TYPES
 from .model.outcome import Outcome, outcome
 from .model.outcomes import GROWTH, LABELS, OUTCOMES
-from .model.pairs import Pairs
 from .model.params import ParameterError, Params, available_params, load_params
 from .model.products import Products
 
@@ -42,3 +41,13 @@ __all__ = [
     "OUTCOMES",
     "__version__",
 ]
+
+
+def __getattr__(name):
+    # Pairs is imported on first use: it is not needed on the CLI's start-up path
+    if name == "Pairs":
+        from .model.pairs import Pairs
+
+        return Pairs
+    raise AttributeError(f"module 'dustmap' has no attribute {name!r}")
+

@@ -95,11 +95,21 @@ class Cond:
 
     def __init__(self, atoms: tuple = ()):
         self.atoms = tuple(atoms)
-        body = " & ".join(f"({a.expr})" for a in self.atoms) or "True"
-        self.array = eval(f"lambda c: {body}")  # noqa: S307 - source built above from the atoms
-        sbody = " and ".join(a.expr for a in self.atoms) or "True"
-        self.scalar = eval(f"lambda c: {sbody}")  # noqa: S307
-        self.source = sbody
+
+    @property
+    def source(self) -> str:
+        return " and ".join(a.expr for a in self.atoms) or "True"
+
+    def __getattr__(self, name):  # ``array`` and ``scalar`` are compiled on first use (import time)
+        if name == "array":
+            body = " & ".join(f"({a.expr})" for a in self.atoms) or "True"
+        elif name == "scalar":
+            body = self.source
+        else:
+            raise AttributeError(name)
+        fn = eval(f"lambda c: {body}")  # noqa: S307 - source built from the atoms
+        self.__dict__[name] = fn
+        return fn
 
     def code(self, approx: frozenset = frozenset()) -> str:
         """Python source of the condition for a compiled panel function (short-circuit ``and``).

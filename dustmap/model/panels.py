@@ -319,7 +319,7 @@ def _probabilistic(label: int, alt: int, prob: float) -> tuple[int, int, float]:
     return label, (NO_LABEL if prob >= 1.0 else alt), prob
 
 
-_FIRST_RULE = {panel: compile_first_rule(panel) for panel in PANEL_RULES}
+_FIRST_RULE: dict = {}  # panel -> compiled function, on first use
 
 
 def first_rule(panel: str, c) -> tuple[int, int, float]:
@@ -335,7 +335,10 @@ def first_rule(panel: str, c) -> tuple[int, int, float]:
         Label codes (``alt`` -1 where the outcome is certain).
     p_label : float
     """
-    return _FIRST_RULE[panel](c)
+    fn = _FIRST_RULE.get(panel)
+    if fn is None:
+        fn = _FIRST_RULE[panel] = compile_first_rule(panel)
+    return fn(c)
 
 
 _EXCEPTIONS = [(TYPES.index(t), _L[lab], cond, GROWTH.index(col)) for t, lab, cond, col in GROWTH_EXCEPTIONS]

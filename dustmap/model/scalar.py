@@ -49,8 +49,8 @@ from . import physics as ph
 from .conditions import Undecided
 from .outcomes import LABEL_CODES, OUTCOMES
 from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, validate_inputs
-from .panels import PANEL_RULES, PanelInputs, compile_first_rule, first_rule, growth_code, lazy
-from .products import Products, b1_breakup, breakup_is_target, empty_fields
+from .panels import PanelInputs, compile_first_rule, first_rule, growth_code, lazy
+from .products import Products, b1_breakup, breakup_is_target
 
 __all__ = ["ScalarInputs", "APPROX", "as_floats", "classify_floats", "classification_of", "outcome_of"]
 
@@ -169,7 +169,15 @@ for _name, _x in vars(PanelInputs).items():
     if isinstance(_x, lazy):
         setattr(ScalarInputs, _name, lazy(_MATH.get(_name) or _delegate(_name), name=_name))
 
-_GUARDED_RULE = {panel: compile_first_rule(panel, APPROX) for panel in PANEL_RULES}
+class _Guarded(dict):
+    """panel -> the guarded compiled rule function, compiled on first use."""
+
+    def __missing__(self, panel):
+        fn = self[panel] = compile_first_rule(panel, APPROX)
+        return fn
+
+
+_GUARDED_RULE = _Guarded()
 
 
 def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
@@ -213,25 +221,40 @@ def classification_of(fields, v, p):
     return c
 
 
-def _products(f: dict, shared: dict) -> Products:
-    """A Products of numpy scalars; ``shared`` holds the immutable values common to the three branches."""
+def _products(f: dict, shared: dict, phip: float, phit: float) -> Products:
+    """A Products of numpy scalars from the fields ``f`` a products function set (the rest empty, as
+    :func:`~dustmap.model.products.empty_fields`); ``shared`` holds the immutable values common to the branches."""
     out = object.__new__(Products)  # a frozen dataclass: set its __dict__ at once
-    d = dict(shared)
-    d["mass"] = np.array((f["mass0"], f["mass1"], f["mass2"]))
-    d["phi"] = np.array((f["phi0"], f["phi1"], f["phi2"]))
+    d = shared.copy()
+    get = f.get
+    d["mass"] = np.array((get("mass0", 0.0), get("mass1", 0.0), get("mass2", 0.0)))
+    d["phi"] = np.array((get("phi0", phit), get("phi1", phip), get("phi2", phit)))
     for k in _SCALAR_FIELDS:
-        x = f[k]
-        if x != 0.0 or _copysign(1.0, x) < 0:  # zeros (not -0.0) stay the shared default
+        x = get(k)
+        if x is not None and (x != 0.0 or _copysign(1.0, x) < 0):  # zeros (not -0.0) stay the shared default
             d[k] = _F64(x)
-    frag_phi = f["frag_phi"]
-    if frag_phi != d["frag_phi"]:
-        d["frag_phi"] = _F64(frag_phi)
+    x = get("frag_phi")
+    if x is not None and x != phip:
+        d["frag_phi"] = _F64(x)
     _SET_DICT(out, "__dict__", d)
     return out
 
 
 _SCALAR_FIELDS = ("frag_mass", "frag_largest", "mass_transferred", "mass_eroded", "target_mass_change")
 _copysign = math.copysign
+_SHARED: dict = {}
+
+
+def _shared(p, phip: float) -> dict:
+    """The immutable Products values of one collision's three branches (per parameter set: frag_index, kappa)."""
+    base = _SHARED.get(id(p))
+    if base is None or base[0] is not p:
+        if len(_SHARED) > 64:
+            _SHARED.clear()
+        base = _SHARED[id(p)] = (p, {**dict.fromkeys(_SCALAR_FIELDS, _ZERO), "frag_index": float(p.lambda_frag), "frag_kappa": float(p.kappa)})
+    d = base[1].copy()
+    d["frag_phi"] = _F64(phip)
+    return d
 
 
 class _Bodies:
@@ -255,14 +278,13 @@ def outcome_of(fields, v, p, cls):
             made[code] = OUTCOMES[code].products(b, p, False)
     if _B1 in made:  # the B1 breakup variant, from the B1 products already made (D10)
         made["breakup"] = b1_breakup(made[_B1], b, p)
-    shared = dict.fromkeys(_SCALAR_FIELDS, _ZERO)
-    shared.update(frag_phi=_F64(phip), frag_index=float(p.lambda_frag), frag_kappa=float(p.kappa))
-    empty = empty_fields(phip, phit)
+    shared = _shared(p, phip)
+    none: dict = {}
     out = object.__new__(cls)
     _SET_DICT(out, "__dict__", {
         "classification": classification_of(fields, v, p),
-        "primary": _products({**empty, **made[label]}, shared),
-        "alternative": _products({**empty, **made[alt]} if alt >= 0 else empty, shared),
-        "breakup": _products({**empty, **made["breakup"]} if "breakup" in made else empty, shared),
+        "primary": _products(made[label], shared, phip, phit),
+        "alternative": _products(made[alt] if alt >= 0 else none, shared, phip, phit),
+        "breakup": _products(made.get("breakup", none), shared, phip, phit),
     })  # fmt: skip
     return out
