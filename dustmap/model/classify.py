@@ -29,6 +29,8 @@ __all__ = [
     "MODEL_VELOCITY_RANGE",
     "in_model_domain",
     "check_r_m",
+    "as_floats",
+    "scalar_path",
 ]
 
 
@@ -247,6 +249,39 @@ def _default_params() -> Params:
 _DEFAULT: Params | None = None
 
 
+_SCALAR_TYPES = (np.floating, np.integer)
+_SCALAR = None
+
+
+def scalar_path():
+    """:mod:`dustmap.model.scalar`, imported on first use (it is not on the CLI's start-up path)."""
+    global _SCALAR
+    from . import scalar
+
+    _SCALAR = scalar
+    return scalar
+
+
+def as_floats(args):
+    """The inputs as Python floats if every one is a scalar (float, int, numpy scalar, 0-d array), else None."""
+    a, b, c, d, e = args
+    if type(a) is float and type(b) is float and type(c) is float and type(d) is float and type(e) is float:
+        return args
+    out = []
+    for x in args:
+        t = type(x)
+        if t is float:
+            out.append(x)
+        elif t is int or isinstance(x, _SCALAR_TYPES) or (t is np.ndarray and x.ndim == 0 and x.dtype.kind in "fiu"):
+            try:
+                out.append(float(x))
+            except OverflowError:
+                return None
+        else:
+            return None
+    return out
+
+
 def check_r_m(r_m) -> None:
     """An ``r_m`` override must be a finite number >= 1."""
     try:
@@ -288,10 +323,10 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     p = _default_params() if params is None else params
     if r_m is not None:
         check_r_m(r_m)
-    one = _scalar.as_floats((m1, m2, v, phi1, phi2))
+    one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
-        fields = _scalar.classify_floats(*one, p, r_m)
-        return _scalar.classification_of(fields, one[2], p)
+        sc = _SCALAR or scalar_path()
+        return sc.classification_of(sc.classify_floats(*one, p, r_m), one[2], p)
     m1, m2, v, phi1, phi2 = validate_inputs(m1, m2, v, phi1, phi2)
     shape = m1.shape
     n = m1.size
@@ -329,5 +364,3 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         v=v,
     )
 
-
-from . import scalar as _scalar  # noqa: E402  (the scalar path uses Classification, defined above)

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import scalar as _scalar
-from .classify import CHUNK, Classification, _default_params, check_r_m, classify
+from . import classify as _cl
+from .classify import CHUNK, Classification, _default_params, as_floats, check_r_m, classify, scalar_path
 from .outcomes import LABEL_CODES, OUTCOMES
 from .params import Params
 from .products import PRODUCT_FIELDS, Bodies, Products, empty_products, store_fields
@@ -89,11 +89,12 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
     (``mass`` and ``phi`` with a trailing axis of length 3).
     """
     p = _default_params() if params is None else params
-    one = _scalar.as_floats((m1, m2, v, phi1, phi2))
+    one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path
         if r_m is not None:
             check_r_m(r_m)
-        return _scalar.outcome_of(_scalar.classify_floats(*one, p, r_m), one[2], p, Outcome)
+        sc = _cl._SCALAR or scalar_path()
+        return sc.outcome_of(sc.classify_floats(*one, p, r_m), one[2], p, Outcome)
     return outcome_of(classify(m1, m2, v, phi1, phi2, p, r_m), p)
 
 

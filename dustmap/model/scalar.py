@@ -52,7 +52,7 @@ from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, val
 from .panels import PanelInputs, compile_first_rule, first_rule, growth_code, lazy
 from .products import Products, b1_breakup, breakup_is_target
 
-__all__ = ["ScalarInputs", "APPROX", "as_floats", "classify_floats", "classification_of", "outcome_of"]
+__all__ = ["ScalarInputs", "APPROX", "classify_floats", "classification_of", "outcome_of"]
 
 _I8 = {k: np.int8(k) for k in range(-1, 128)}  # immutable, so shared
 _BOOL = (np.False_, np.True_)
@@ -61,28 +61,7 @@ _ONE = np.float64(1.0)  # immutable, so shared
 _ZERO = np.float64(0.0)
 _SET_DICT = object.__setattr__
 _B1 = LABEL_CODES["B1"]
-_SCALAR_TYPES = (np.floating, np.integer)
 (_MLO, _MHI), (_VLO, _VHI) = MASS_LIMITS, VELOCITY_LIMITS
-
-
-def as_floats(args):
-    """The inputs as Python floats if every one is a scalar (float, int, numpy scalar, 0-d array), else None."""
-    a, b, c, d, e = args
-    if type(a) is float and type(b) is float and type(c) is float and type(d) is float and type(e) is float:
-        return args
-    out = []
-    for x in args:
-        t = type(x)
-        if t is float:
-            out.append(x)
-        elif t is int or isinstance(x, _SCALAR_TYPES) or (t is np.ndarray and x.ndim == 0 and x.dtype.kind in "fiu"):
-            try:
-                out.append(float(x))
-            except OverflowError:
-                return None
-        else:
-            return None
-    return out
 
 
 # --------------------------------------------------------------------------
