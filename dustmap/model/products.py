@@ -275,7 +275,7 @@ def products_f1(b: Bodies, p, breakup=False) -> dict:
     return {
         "frag_mass": total,
         "frag_largest": largest,
-        "frag_phi": total / (p.rho0 * (b.vol_p + b.vol_t)),
+        "frag_phi": xm.minimum(total / (p.rho0 * (b.vol_p + b.vol_t)), 1.0),  # solid bodies: 1 within rounding
         "target_mass_change": largest - b.mt,
     }
 
@@ -298,7 +298,7 @@ def products_f2(b: Bodies, p, breakup=False) -> dict:
         "mass1": xm.where(keep, mp, 0.0),
         "frag_mass": frag,
         "frag_largest": xm.minimum(ph.mu_exp(v, p) * mp, frag),
-        "frag_phi": xm.where(frag > 0, frag / (p.rho0 * xm.where(vol_ej > 0, vol_ej, 1.0)), phit),
+        "frag_phi": xm.where(frag > 0, xm.minimum(frag / (p.rho0 * xm.where(vol_ej > 0, vol_ej, 1.0)), 1.0), phit),  # 1 within rounding for solid bodies
         "mass_eroded": dm,
         "target_mass_change": -dm,
     }
