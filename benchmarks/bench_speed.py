@@ -93,11 +93,10 @@ def run_pairs(ctx: Context) -> dict:
     vs = [v, v * 10 ** rng.uniform(-0.3, 0.3, n)]
     pairs.classify(v, out=out), dustmap.classify(m1, m2, v, f1, f2, p)
     t = interleaved({"classify": lambda: dustmap.classify(m1, m2, vs[1], f1, f2, p), "pairs": lambda: pairs.classify(vs[1], out=out)}, 3 if ctx.quick else 7, n)
-    # DustPy-shaped: 57k pairs (a 240 x 240 mass grid's upper triangle), new velocities each step
+    # DustPy-shaped: 57600 pairs (a 240 x 240 mass grid), new velocities each step
     nm = 240
     mg = np.logspace(-12, 2, nm)
-    iu = np.triu_indices(nm)
-    dm1, dm2 = mg[iu[0]], mg[iu[1]]
+    dm1, dm2 = (x.ravel() for x in np.meshgrid(mg, mg, indexing="ij"))
     dphi1 = np.where(dm1 < 1e-6, 0.64, 0.15)
     dphi2 = np.where(dm2 < 1e-6, 0.64, 0.15)
     dpairs = dustmap.Pairs(dm1, dm2, dphi1, dphi2, p)
@@ -115,7 +114,7 @@ def run_pairs(ctx: Context) -> dict:
         "breakpoints_max": int(pairs._table.k),
         "polygon_pairs": int(sum(f[0].size for f in pairs._table.flags)),
         "dustpy": {"pairs": int(dm1.size), "steps": steps, "ns_per_pair_step": t_d["dustpy"] * 1e9,
-                   "classify_ns_per_pair_step": t_d["dustpy_classify"] * 1e9},
+                   "classify_ns_per_pair_step": t_d["dustpy_classify"] * 1e9, "ratio": t_d["dustpy"] / t_d["dustpy_classify"]},
     }  # fmt: skip
     ctx.log(
         f"pairs: prepare {t_prep:.2f} s for {n:.0e}; classify {t['classify'] * 1e9:.1f} ns/pair, Pairs.classify "
