@@ -52,6 +52,7 @@ from benchmarks import (  # noqa: E402
     bench_memory,
     bench_outcome,
     bench_scaling,
+    bench_speed,
     chart,
     common,
     profiles,
@@ -130,6 +131,8 @@ STEPS = (
     ("classify", bench_classify.run_classify),
     ("oracle", bench_classify.run_oracle),
     ("outcome", bench_outcome.run),
+    ("single", bench_speed.run_single),
+    ("pairs", bench_speed.run_pairs),
     ("memory", bench_memory.run),
     ("batch_formats", bench_batch.run),
     ("panels", bench_maps.run_panels),
@@ -154,6 +157,10 @@ TARGETS = {
     "batch_csv_no_echo": (0.25, "min", "x", "CLI batch CSV output without the input echo / library classify", lambda r: r["batch_formats"]["formats"]["csv --no-echo"]["ratio"]),
     "batch_jsonl": (0.1, "min", "x", "CLI batch JSON lines output / library classify", lambda r: r["batch_formats"]["formats"]["jsonl"]["ratio"]),
     "startup_ratio": (1.5, "max", "x", "CLI start-up / `python -c \"import numpy, click, yaml, rich\"` (worst case)", lambda r: r["startup"]["worst_ratio"]),
+    "single_classify_vs_oracle": (1.0, "max", "x", "`classify` of one collision (Python floats) / scalar oracle", lambda r: r["single"]["classify_vs_oracle"]),
+    "single_outcome_vs_oracle": (3.0, "max", "x", "`outcome` with all products of one collision / scalar oracle", lambda r: r["single"]["outcome_vs_oracle"]),
+    "default_params_overhead": (1.2, "max", "x", "one `classify` call without `params` / with it", lambda r: r["single"]["default_vs_explicit"]),
+    "pairs_vs_classify": (0.1, "max", "x", "`Pairs.classify` of 1e6 prepared pairs / full `classify`", lambda r: r["pairs"]["ratio"]),
 }
 
 
