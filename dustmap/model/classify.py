@@ -31,6 +31,9 @@ __all__ = [
     "check_r_m",
     "as_floats",
     "scalar_path",
+    "input_arrays",
+    "check_ranges",
+    "kernel_dispatch",
 ]
 
 
@@ -99,19 +102,38 @@ def validate_inputs(m1, m2, v, phi1, phi2):
         and filling factors be >= :data:`PHI_MIN` (far outside the model's
         domain, but kept so that no intermediate overflows).
     """
-    names = ("m1", "m2", "v", "phi1", "phi2")
+    arrs = input_arrays(m1, m2, v, phi1, phi2)
+    check_ranges(arrs)
+    return arrs
+
+
+_NAMES = ("m1", "m2", "v", "phi1", "phi2")
+
+
+def input_arrays(m1, m2, v, phi1, phi2) -> list:
+    """The inputs as float64 arrays broadcast together (the first half of :func:`validate_inputs`).
+
+    Raises
+    ------
+    InputError
+        For a non-numeric input or shapes that do not broadcast.
+    """
     arrs = []
-    for name, x in zip(names, (m1, m2, v, phi1, phi2)):
+    for name, x in zip(_NAMES, (m1, m2, v, phi1, phi2)):
         try:
             a = np.asarray(x, dtype=np.float64)
         except (TypeError, ValueError):
             raise InputError(f"{name} must be numeric, got {x!r}") from None
         arrs.append(a)
     try:
-        arrs = np.broadcast_arrays(*arrs)
+        return np.broadcast_arrays(*arrs)
     except ValueError:
         raise InputError("m1, m2, v, phi1, phi2 must have the same length (or be scalars)") from None
-    for k, (name, a) in enumerate(zip(names, arrs)):
+
+
+def check_ranges(arrs) -> None:
+    """Raise the :class:`InputError` of :func:`validate_inputs` for the first input out of its range."""
+    for k, (name, a) in enumerate(zip(_NAMES, arrs)):
         if a.size == 0:
             continue
         lo, hi = a.min(), a.max()  # two fast reductions; NaN makes both NaN
@@ -119,7 +141,6 @@ def validate_inputs(m1, m2, v, phi1, phi2):
         if lim[0] <= lo and hi <= lim[1]:
             continue
         _raise_bad(name, a, k >= 3)
-    return arrs
 
 
 @dataclass(frozen=True)
@@ -262,6 +283,18 @@ def scalar_path():
     return scalar
 
 
+_KERNEL = None
+
+
+def kernel_dispatch():
+    """:mod:`dustmap.model.kernel` (the dispatch rules; it imports numba only when the kernel is used)."""
+    global _KERNEL
+    from . import kernel
+
+    _KERNEL = kernel
+    return kernel
+
+
 def as_floats(args):
     """The inputs as Python floats if every one is a scalar (float, int, numpy scalar, 0-d array), else None."""
     a, b, c, d, e = args
@@ -327,7 +360,12 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
         sc = _SCALAR or scalar_path()
         return sc.classification_of(sc.classify_floats(*one, p, r_m), one[2], p)
-    m1, m2, v, phi1, phi2 = validate_inputs(m1, m2, v, phi1, phi2)
+    arrs = input_arrays(m1, m2, v, phi1, phi2)
+    kernel = _KERNEL or kernel_dispatch()
+    if kernel.wanted(arrs[0].size):  # the optional compiled kernel (dustmap[fast]; docs/model.md Sect. 8)
+        return kernel.classify_arrays(*arrs, p, r_m)
+    check_ranges(arrs)
+    m1, m2, v, phi1, phi2 = arrs
     shape = m1.shape
     n = m1.size
     flat = [np.ravel(x) for x in (m1, m2, v, phi1, phi2)]

@@ -1,0 +1,212 @@
+"""The optional compiled kernel of :func:`dustmap.classify` for large batches (``pip install "dustmap[fast]"``).
+
+:func:`dustmap.classify` asks :func:`wanted` for every batch; when it says
+yes, :func:`classify_arrays` classifies the batch with a numba loop generated
+from the rule tables (:mod:`dustmap.model.kernel_source`) and returns the very
+arrays the numpy path returns (docs/model.md Sect. 8 has the argument;
+``tests/model/test_kernel.py`` checks it).  The kernel decides a collision
+only by comparisons whose outcome cannot differ from numpy's; the others --
+the guard band of a threshold, the Exp 18 polygon, P_stick -- are computed
+by the numpy code itself on the subset.
+
+Which path (environment variable ``DUSTMAP_KERNEL``, read on every call):
+
+* ``auto`` (default): the kernel for batches of at least :data:`COLD_MIN`
+  collisions while it is not loaded in this process (its first use costs
+  importing numba and loading or compiling the kernel, :data:`COLD_MIN` is
+  where one batch pays for that), then for batches of at least
+  :data:`WARM_MIN`; numpy if numba is not installed or the kernel cannot be
+  built (with one warning).
+* ``numpy``: never the kernel (numba is never imported).
+* ``numba``: the kernel for every batch (an error if numba is missing).
+
+numba is imported only by :func:`load`, never by ``import dustmap``, the CLI's
+start-up or batches below the threshold.  The compiled code is cached on
+disk under a name that is the hash of the generated source (and of the numba
+version), so a change of the rule tables or the forms compiles anew instead
+of loading a stale kernel: ``$DUSTMAP_CACHE_DIR``, else
+``$XDG_CACHE_HOME/dustmap`` or ``~/.cache/dustmap``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["MODES", "COLD_MIN", "WARM_MIN", "mode", "wanted", "available", "load", "loaded", "classify_arrays", "cache_dir"]
+
+ENV = "DUSTMAP_KERNEL"
+MODES = ("auto", "numpy", "numba")
+#: ``auto``: smallest batch that loads the kernel (benchmarks/bench_kernel.py: the first use costs
+#: ~0.5 s with a warm disk cache, the kernel saves ~75 ns per collision).
+COLD_MIN = 1 << 23
+#: ``auto``: smallest batch classified by the kernel once it is loaded (faster from ~1e3 on).
+WARM_MIN = 1 << 12
+
+_STATE: dict = {"module": None, "failed": None, "installed": None}
+
+
+def mode() -> str:
+    """The value of ``DUSTMAP_KERNEL`` (``auto`` if unset)."""
+    m = os.environ.get(ENV, "auto").strip().lower() or "auto"
+    if m not in MODES:
+        raise ValueError(f"{ENV}={m!r}: expected one of {', '.join(MODES)}")
+    return m
+
+
+def available() -> bool:
+    """True if numba is installed (without importing it)."""
+    if _STATE["installed"] is None:
+        _STATE["installed"] = importlib.util.find_spec("numba") is not None
+    return _STATE["installed"]
+
+
+def loaded() -> bool:
+    """True once the kernel has been loaded in this process."""
+    return _STATE["module"] is not None
+
+
+def wanted(n: int) -> bool:
+    """Whether :func:`dustmap.classify` should use the kernel for a batch of ``n`` collisions."""
+    m = mode()
+    if m == "numpy":
+        return False
+    if m == "numba":
+        return True
+    if _STATE["module"] is not None:
+        return n >= WARM_MIN
+    if n < COLD_MIN or _STATE["failed"] is not None or not available():
+        return False
+    try:
+        load()
+    except Exception as e:  # noqa: BLE001 - any failure to build the kernel falls back to numpy
+        _STATE["failed"] = e
+        warnings.warn(f"dustmap: the numba kernel could not be built ({e!r}); using numpy", RuntimeWarning, stacklevel=3)
+        return False
+    return True
+
+
+def cache_dir() -> Path:
+    """Folder of the generated kernel modules and numba's cache of them."""
+    d = os.environ.get("DUSTMAP_CACHE_DIR")
+    if d:
+        return Path(d)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "dustmap"
+
+
+def _module_file(source: str, tag: str) -> Path:
+    """Write ``source`` (once) as a content-addressed module file; a temporary folder if the cache is read-only."""
+    name = "dustmap_kernel_" + hashlib.sha256((tag + "\n" + source).encode()).hexdigest()[:20] + ".py"
+    for folder in (cache_dir() / "kernels", None):
+        try:
+            if folder is None:
+                folder = Path(tempfile.mkdtemp(prefix="dustmap-kernel-"))
+            path = folder / name
+            if not path.is_file() or path.read_text() != source:
+                folder.mkdir(parents=True, exist_ok=True)
+                tmp = folder / f".{name}.{os.getpid()}.tmp"
+                tmp.write_text(source)
+                os.replace(tmp, path)  # atomic: concurrent processes write the same text
+            return path
+        except OSError:
+            continue
+    raise OSError("no writable folder for the kernel module")  # pragma: no cover - mkdtemp failed
+
+
+def load():
+    """Import numba, then load the compiled kernel from the disk cache or compile it (~20 s the first time).
+
+    Returns the generated module (functions ``classify_pass`` and ``flags_pass``).
+    """
+    if _STATE["module"] is not None:
+        return _STATE["module"]
+    import llvmlite
+    import numba
+
+    from .kernel_source import kernel_source
+
+    source = kernel_source()
+    path = _module_file(source, f"numba {numba.__version__} llvmlite {llvmlite.__version__} python {sys.version_info[:2]}")
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module  # numba's cache finds the module's globals by name
+    try:
+        spec.loader.exec_module(module)  # compiles or loads the cache (explicit signatures)
+    except BaseException:
+        del sys.modules[path.stem]
+        raise
+    _STATE["module"] = module
+    return module
+
+
+def _constants(p, r_m, names) -> np.ndarray:
+    from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
+    from .kernel_forms import CONSTANTS
+
+    static = {
+        "r_m": p.r_m if r_m is None else r_m,
+        "phi_c": p.phi_c,
+        "brk": {"target": 1.0, "projectile": 2.0}.get(p.b1_breakup_body, 0.0),
+        "m_lo": MASS_LIMITS[0], "m_hi": MASS_LIMITS[1], "v_lo": VELOCITY_LIMITS[0], "v_hi": VELOCITY_LIMITS[1], "phi_lo": PHI_MIN,
+    }  # fmt: skip
+    vals = [static[k] if k in static else getattr(p, k[2:]) if k.startswith("p_") else CONSTANTS[k](p) for k in names]
+    return np.array([float(x) for x in vals], dtype=np.float64)
+
+
+_INT8 = ("label", "alt", "growth", "alt_growth", "ctype")
+
+
+def _grown(x: np.ndarray, used: int) -> np.ndarray:
+    new = np.empty(x.shape[:-1] + (2 * x.shape[-1],), dtype=x.dtype)
+    new[..., :used] = x[..., :used]
+    return new
+
+
+def classify_arrays(m1, m2, v, phi1, phi2, p, r_m=None):
+    """:func:`dustmap.classify` of broadcast float64 input arrays, by the kernel (the same Classification).
+
+    Raises
+    ------
+    InputError
+        As :func:`dustmap.classify` for out-of-range inputs.
+    """
+    from . import kernel_fixup as fx
+    from .classify import Classification, check_ranges
+    from .kernel_source import BLOCK, constant_names
+
+    mod = load()
+    shape = m1.shape
+    flat = [np.ravel(x) for x in (m1, m2, v, phi1, phi2)]  # contiguous (a copy only where broadcast)
+    n = flat[0].size
+    out = {k: np.empty(n, dtype=np.int8) for k in _INT8}
+    out.update({k: np.empty(n, dtype=float) for k in ("prob", "mp", "mt", "phip", "phit")})
+    out.update({k: np.empty(n, dtype=bool) for k in ("brk", "first")})
+    K = _constants(p, r_m, constant_names())
+    args = [out[k] for k in ("label", "alt", "growth", "alt_growth", "ctype", "prob", "brk", "first", "mp", "mt", "phip", "phit")]
+    cap = max(4 * BLOCK, n // 32)  # open collisions: ~1.5% of a random sample
+    buf = (np.empty(cap, dtype=np.int64), np.empty(cap, dtype=np.int8), np.empty((5, cap)))
+    pos = j = 0
+    while True:
+        pos, nbad, j = mod.classify_pass(*flat, K, *args, pos, *buf, j)
+        if nbad:
+            check_ranges((m1, m2, v, phi1, phi2))
+            raise AssertionError("the kernel found an invalid input that validation accepts")  # pragma: no cover
+        if pos >= n:
+            break
+        buf = tuple(_grown(x, j) for x in buf)  # the compact buffers are full: double them
+    if j:
+        fx.resolve(mod, out, K, p, r_m, buf[0][:j], buf[1][:j], buf[2][:, :j])
+    r = {k: x.reshape(shape) for k, x in out.items()}
+    return Classification(
+        ctype=r["ctype"], label=r["label"], alt_label=r["alt"], p_label=r["prob"], p_frag=float(p.p_frag_b1),
+        growth=r["growth"], alt_growth=r["alt_growth"], breakup_is_target=r["brk"], first_is_projectile=r["first"],
+        mp=r["mp"], mt=r["mt"], phip=r["phip"], phit=r["phit"], v=np.reshape(v, shape),
+    )  # fmt: skip
