@@ -34,6 +34,7 @@ __all__ = [
     "input_arrays",
     "check_ranges",
     "kernel_dispatch",
+    "classification_from",
 ]
 
 
@@ -383,8 +384,12 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         out["growth"][s:e] = label_growth(label, ctype, vv, p)
         out["alt_growth"][s:e] = label_growth(alt, ctype, vv, p)
         out["brk"][s:e] = breakup_is_target(phip, phit, p)
-    r = {k: x.reshape(shape) for k, x in out.items()}
-    v = np.reshape(v, shape)
+    return classification_from({k: x.reshape(shape) for k, x in out.items()}, np.reshape(v, shape), p)
+
+
+def classification_from(r: dict, v, p: Params) -> Classification:
+    """The :class:`Classification` of the result arrays ``r`` (keys ctype, label, alt, prob, growth,
+    alt_growth, brk, first, mp, mt, phip, phit) and velocities ``v``."""
     return Classification(
         ctype=r["ctype"],
         label=r["label"],
@@ -401,4 +406,3 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         phit=r["phit"],
         v=v,
     )
-

@@ -147,66 +147,19 @@ def load():
     return module
 
 
-def _constants(p, r_m, names) -> np.ndarray:
-    from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
-    from .kernel_forms import CONSTANTS
+def classify_arrays(m1, m2, v, phi1, phi2, p, r_m=None, module=None):
+    """:func:`dustmap.classify` of broadcast float64 input arrays by the kernel: the same Classification.
 
-    static = {
-        "r_m": p.r_m if r_m is None else r_m,
-        "phi_c": p.phi_c,
-        "brk": {"target": 1.0, "projectile": 2.0}.get(p.b1_breakup_body, 0.0),
-        "m_lo": MASS_LIMITS[0], "m_hi": MASS_LIMITS[1], "v_lo": VELOCITY_LIMITS[0], "v_hi": VELOCITY_LIMITS[1], "phi_lo": PHI_MIN,
-    }  # fmt: skip
-    vals = [static[k] if k in static else getattr(p, k[2:]) if k.startswith("p_") else CONSTANTS[k](p) for k in names]
-    return np.array([float(x) for x in vals], dtype=np.float64)
-
-
-_INT8 = ("label", "alt", "growth", "alt_growth", "ctype")
-
-
-def _grown(x: np.ndarray, used: int) -> np.ndarray:
-    new = np.empty(x.shape[:-1] + (2 * x.shape[-1],), dtype=x.dtype)
-    new[..., :used] = x[..., :used]
-    return new
-
-
-def classify_arrays(m1, m2, v, phi1, phi2, p, r_m=None):
-    """:func:`dustmap.classify` of broadcast float64 input arrays, by the kernel (the same Classification).
+    ``module``: the compiled passes (default :func:`load`; the tests also pass the plain-Python
+    ones of :func:`~dustmap.model.kernel_source.python_namespace`).
 
     Raises
     ------
     InputError
         As :func:`dustmap.classify` for out-of-range inputs.
     """
-    from . import kernel_fixup as fx
-    from .classify import Classification, check_ranges
-    from .kernel_source import BLOCK, constant_names
+    from .classify import classification_from
+    from .kernel_batch import run
 
-    mod = load()
-    shape = m1.shape
-    flat = [np.ravel(x) for x in (m1, m2, v, phi1, phi2)]  # contiguous (a copy only where broadcast)
-    n = flat[0].size
-    out = {k: np.empty(n, dtype=np.int8) for k in _INT8}
-    out.update({k: np.empty(n, dtype=float) for k in ("prob", "mp", "mt", "phip", "phit")})
-    out.update({k: np.empty(n, dtype=bool) for k in ("brk", "first")})
-    K = _constants(p, r_m, constant_names())
-    args = [out[k] for k in ("label", "alt", "growth", "alt_growth", "ctype", "prob", "brk", "first", "mp", "mt", "phip", "phit")]
-    cap = max(4 * BLOCK, n // 32)  # open collisions: ~1.5% of a random sample
-    buf = (np.empty(cap, dtype=np.int64), np.empty(cap, dtype=np.int8), np.empty((5, cap)))
-    pos = j = 0
-    while True:
-        pos, nbad, j = mod.classify_pass(*flat, K, *args, pos, *buf, j)
-        if nbad:
-            check_ranges((m1, m2, v, phi1, phi2))
-            raise AssertionError("the kernel found an invalid input that validation accepts")  # pragma: no cover
-        if pos >= n:
-            break
-        buf = tuple(_grown(x, j) for x in buf)  # the compact buffers are full: double them
-    if j:
-        fx.resolve(mod, out, K, p, r_m, buf[0][:j], buf[1][:j], buf[2][:, :j])
-    r = {k: x.reshape(shape) for k, x in out.items()}
-    return Classification(
-        ctype=r["ctype"], label=r["label"], alt_label=r["alt"], p_label=r["prob"], p_frag=float(p.p_frag_b1),
-        growth=r["growth"], alt_growth=r["alt_growth"], breakup_is_target=r["brk"], first_is_projectile=r["first"],
-        mp=r["mp"], mt=r["mt"], phip=r["phip"], phit=r["phit"], v=np.reshape(v, shape),
-    )  # fmt: skip
+    out = run(module or load(), (m1, m2, v, phi1, phi2), p, r_m)
+    return classification_from({k: x.reshape(m1.shape) for k, x in out.items()}, np.reshape(v, m1.shape), p)

@@ -1,0 +1,126 @@
+"""One batch through the compiled kernel: outputs, the kernel's passes, and the collisions it leaves open.
+
+:func:`run` allocates the result arrays and calls ``classify_pass``
+(:mod:`dustmap.model.kernel_source`) on parts of :data:`PART` collisions, each
+finished (:func:`resolve`) while its outputs are still in cache.
+``classify_pass`` copies its open
+collisions, block by block while they are in cache, to compact buffers: their
+index, kind and ordered inputs.  For those of kind
+:data:`~dustmap.model.kernel_source.NEEDS_VALUES`, numpy computes the polygon
+flags and probabilities the rule tables need
+(:class:`~dustmap.model.panels.PanelInputs`, the code of
+:func:`dustmap.classify`) and ``values_pass`` finishes the tables; those of
+kind :data:`~dustmap.model.kernel_source.NEEDS_NUMPY` (a guard band, a
+threshold without a kernel form) are classified by the numpy path itself
+(:func:`~dustmap.model.classify._classify_chunk`,
+:func:`~dustmap.model.panels.label_growth`).  numpy's elementwise functions
+give an element the same bits in any array, so computing on the compact
+arrays gives the bits of the whole batch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .classify import CHUNK, MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, _classify_chunk, check_ranges
+from .kernel_forms import CONSTANTS
+from .kernel_source import BLOCK, FLAG_NAMES, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, constant_names
+from .panels import PanelInputs, label_growth
+
+__all__ = ["run", "resolve", "constants", "PART"]
+
+#: Collisions per call of ``classify_pass``: the open ones are finished while the part's outputs are in cache.
+PART = 1 << 18
+#: Output arrays in the argument order of ``classify_pass``: name -> dtype.
+OUTPUTS = {"label": np.int8, "alt": np.int8, "growth": np.int8, "alt_growth": np.int8, "ctype": np.int8, "prob": float,
+           "brk": bool, "first": bool, "mp": float, "mt": float, "phip": float, "phit": float}  # fmt: skip
+
+
+def constants(p, r_m) -> np.ndarray:
+    """The vector ``K`` of the kernel for the parameter set ``p`` and the ``r_m`` override."""
+    static = {
+        "r_m": p.r_m if r_m is None else r_m,
+        "phi_c": p.phi_c,
+        "brk": {"target": 1.0, "projectile": 2.0}.get(p.b1_breakup_body, 0.0),
+        "m_lo": MASS_LIMITS[0], "m_hi": MASS_LIMITS[1], "v_lo": VELOCITY_LIMITS[0], "v_hi": VELOCITY_LIMITS[1], "phi_lo": PHI_MIN,
+    }  # fmt: skip
+    vals = [static[k] if k in static else getattr(p, k[2:]) if k.startswith("p_") else CONSTANTS[k](p) for k in constant_names()]
+    return np.array([float(x) for x in vals], dtype=np.float64)
+
+
+def _grown(x: np.ndarray, used: int) -> np.ndarray:
+    new = np.empty(x.shape[:-1] + (2 * x.shape[-1],), dtype=x.dtype)
+    new[..., :used] = x[..., :used]
+    return new
+
+
+def run(mod, arrays, p, r_m) -> dict:
+    """Classify the broadcast input arrays with the kernel module ``mod``; returns the flat result arrays.
+
+    Raises
+    ------
+    InputError
+        As :func:`dustmap.classify` (the kernel checks the ranges, :func:`~dustmap.model.classify.check_ranges`
+        names the first bad value).
+    """
+    flat = [np.ravel(x) for x in arrays]  # contiguous (a copy only where broadcast)
+    n = flat[0].size
+    out = {k: np.empty(n, dtype=t) for k, t in OUTPUTS.items()}
+    K = constants(p, r_m)
+    buf = (np.empty(8 * BLOCK, dtype=np.int64), np.empty(8 * BLOCK, dtype=np.int8), np.empty((5, 8 * BLOCK)))
+    for s in range(0, n, PART):
+        e = min(s + PART, n)
+        part, outs = [x[s:e] for x in flat], [x[s:e] for x in out.values()]
+        pos = j = 0
+        while True:
+            pos, nbad, j = mod.classify_pass(*part, K, *outs, pos, *buf, j)
+            if nbad:
+                check_ranges(arrays)
+                raise AssertionError("the kernel found an invalid input that validation accepts")  # pragma: no cover
+            if pos >= e - s:
+                break
+            buf = tuple(_grown(x, j) for x in buf)  # the compact buffers are full: double them
+        if j:
+            resolve(mod, dict(zip(out, outs)), K, p, r_m, buf[0][:j], buf[1][:j], buf[2][:, :j])
+    return out
+
+_V_OUT = ("label", "alt", "growth", "alt_growth", "prob")
+
+
+def _values(mod, out: dict, K, p, idx, vals) -> tuple[np.ndarray, np.ndarray]:
+    """``values_pass`` on the compact collisions ``vals`` (at ``idx``); returns those it leaves to numpy."""
+    left = np.zeros(idx.size, dtype=bool)
+    for s in range(0, idx.size, CHUNK):
+        at, sl = idx[s : s + CHUNK], slice(s, s + CHUNK)
+        mp, mt, v, php, pht = (np.ascontiguousarray(x) for x in vals[:, sl])
+        c = PanelInputs(mp, mt, v, php, pht, p)
+        extra = [np.broadcast_to(np.asarray(getattr(c, f), dtype=bool), at.shape).copy() for f in FLAG_NAMES]
+        extra += [np.broadcast_to(np.asarray(getattr(c, f), dtype=float), at.shape).copy() for f in PROB_NAMES]
+        res = [np.empty(at.size, dtype=np.int8) for _ in range(4)] + [np.empty(at.size)]
+        if mod.values_pass(mp, mt, v, php, pht, K, *extra, *res):
+            left[sl] = res[0] == NEEDS_NUMPY
+        for k, x in zip(_V_OUT, res):
+            out[k][at] = x  # those left to numpy are overwritten next
+    return idx[left], vals[:, left]
+
+
+def _numpy(out: dict, p, r_m, idx, vals) -> None:
+    """Classify the compact collisions ``vals`` (at ``idx``) with the numpy path and store the results."""
+    for s in range(0, idx.size, CHUNK):
+        at = idx[s : s + CHUNK]
+        mp, mt, v, php, pht = (np.ascontiguousarray(x) for x in vals[:, s : s + CHUNK])
+        ctype, label, alt, prob = _classify_chunk(mp, mt, v, php, pht, p, r_m)
+        out["label"][at], out["alt"][at], out["prob"][at] = label, alt, prob
+        out["growth"][at] = label_growth(label, ctype, v, p)
+        out["alt_growth"][at] = label_growth(alt, ctype, v, p)
+
+
+def resolve(mod, out: dict, K: np.ndarray, p, r_m, idx: np.ndarray, kind: np.ndarray, vals: np.ndarray) -> None:
+    """Finish the open collisions: flat indices ``idx`` into ``out``, their ``kind`` and (5, n) ordered inputs."""
+    need = kind == NEEDS_VALUES
+    fix_idx, fix_vals = idx[~need], vals[:, ~need]
+    if need.any():
+        more_idx, more_vals = _values(mod, out, K, p, idx[need], vals[:, need])
+        fix_idx, fix_vals = np.concatenate([fix_idx, more_idx]), np.concatenate([fix_vals, more_vals], axis=1)
+    if fix_idx.size:
+        _numpy(out, p, r_m, fix_idx, fix_vals)
