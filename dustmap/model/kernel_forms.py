@@ -146,8 +146,13 @@ CBRT_MAX_ULP = 10
 #: -2 e^2 each (3.5e-2, 2.5e-3, 1.3e-5, 3.2e-10, 2e-19); cbrt(x) = x y^2.
 CBRT_SOURCE = '''
 @njit(inline="always", error_model="numpy")
+def _cbrt_start(x):
+    return i2f((0x553EF0FF - (((f2i(x) >> 32) * 2863311531) >> 33)) << 32)
+
+
+@njit(inline="always", error_model="numpy")
 def _cbrt(x):
-    y = i2f((0x553EF0FF - (((f2i(x) >> 32) * 2863311531) >> 33)) << 32)
+    y = _cbrt_start(x)
     x3 = x * (1.0 / 3.0)
     y = y * (4.0 / 3.0 - x3 * (y * y * y))
     y = y * (4.0 / 3.0 - x3 * (y * y * y))
