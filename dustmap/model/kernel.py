@@ -79,6 +79,8 @@ def wanted(n: int) -> bool:
     if m == "numpy":
         return False
     if m == "numba":
+        if _STATE["module"] is None and not available():
+            raise ImportError(f'{ENV}=numba, but numba is not installed (pip install "dustmap[fast]")')
         return True
     if _STATE["module"] is not None:
         return n >= WARM_MIN

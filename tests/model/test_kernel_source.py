@@ -201,3 +201,15 @@ def test_cbrt_accuracy():
     ulp = np.abs(cb["_cbrt"](x) - np.cbrt(x)) / np.spacing(np.cbrt(x))
     assert ulp.max() <= CBRT_MAX_ULP
     assert PY._cbrt(27.0) == pytest.approx(3.0, rel=1e-15)
+
+
+def test_forcing_the_kernel_without_numba_is_an_error(monkeypatch, params):
+    from dustmap.model import kernel
+
+    monkeypatch.setitem(kernel._STATE, "module", None)
+    monkeypatch.setitem(kernel._STATE, "installed", False)
+    monkeypatch.setenv("DUSTMAP_KERNEL", "numba")
+    with pytest.raises(ImportError, match=r"DUSTMAP_KERNEL=numba, but numba is not installed \(pip install \"dustmap\[fast\]\"\)"):
+        dustmap.classify([1.0, 2.0], 3.0, 4.0, 0.5, 0.5, params)
+    monkeypatch.setenv("DUSTMAP_KERNEL", "auto")
+    assert dustmap.classify([1.0, 2.0], 3.0, 4.0, 0.5, 0.5, params).label.shape == (2,)  # auto: numpy

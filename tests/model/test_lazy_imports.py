@@ -1,4 +1,4 @@
-"""Start-up: `import dustmap` and the CLI's single-collision commands load neither Pairs nor numba."""
+"""Start-up: `import dustmap`, the CLI's single-collision commands and batches below the kernel's threshold load neither Pairs nor numba."""
 
 import json
 import os
@@ -42,3 +42,36 @@ def test_pairs_is_loaded_on_first_use():
     assert "Pairs" in dustmap.__all__
     with pytest.raises(AttributeError):
         dustmap.NoSuchThing  # noqa: B018
+
+
+BATCH = r"""
+import json, os, sys
+import numpy as np
+import dustmap
+from dustmap.model import kernel
+kernel.COLD_MIN = int(sys.argv[1])  # the auto threshold, small for the test
+before = "numba" in sys.modules
+dustmap.classify(np.full(2000, 1e-3), 1.0, np.logspace(-2, 3, 2000), 0.15, 0.64)
+print("PROBE " + json.dumps([before, "numba" in sys.modules]))
+"""
+
+
+def _batch_probe(cold_min: int, mode: str | None, tmp_path) -> list:
+    env = dict(os.environ, PYTHONPATH=str(REPO), DUSTMAP_CACHE_DIR=str(tmp_path))
+    env.pop("DUSTMAP_KERNEL", None)
+    if mode:
+        env["DUSTMAP_KERNEL"] = mode
+    proc = subprocess.run([sys.executable, "-c", BATCH, str(cold_min)], env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout.rstrip().splitlines()[-1][len("PROBE ") :])
+
+
+def test_small_batches_do_not_import_numba(tmp_path):
+    # import dustmap, then a batch below the kernel's threshold (auto): numba stays unloaded
+    assert _batch_probe(10**6, None, tmp_path) == [False, False]
+    assert _batch_probe(1000, "numpy", tmp_path) == [False, False]  # forbidden: never, whatever the size
+
+
+def test_large_batches_load_the_kernel(tmp_path):
+    pytest.importorskip("numba", reason="the compiled kernel needs numba")
+    assert _batch_probe(1000, None, tmp_path) == [False, True]
