@@ -7,7 +7,7 @@
 * ``run_pairs``: :class:`dustmap.Pairs` re-classifying 1e6 prepared pairs
   against a full ``classify`` of the same collisions, and the DustPy-shaped
   case (57k pairs, new velocities each step) in ns per pair per step.
-* The compiled kernel of the issue (item 3) is not shipped (docs/performance.md).
+* The compiled kernel is measured by benchmarks/bench_kernel.py.
 """
 
 from __future__ import annotations

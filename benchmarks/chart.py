@@ -15,6 +15,7 @@ __all__ = ["plot"]
 C_RASTER = "#1f5fa8"
 C_REFINE = "#c0392b"
 C_OUTCOME = "#6c3483"
+C_KERNEL = "#1e8449"
 
 
 def _mark_points(ax, xs, ys, labels, color, dx=4, dy=4):
@@ -89,9 +90,11 @@ def _accuracy_panels(ax0, ax1, acc: dict) -> None:
     ax1.legend(handles=h1, fontsize=6.5, loc="lower left", framealpha=0.92)
 
 
-def _throughput_panel(ax2, thr: dict, targets: dict | None) -> None:
-    for key, color, lab in (("classify", C_RASTER, "dustmap.classify"), ("outcome", C_OUTCOME, "dustmap.outcome (with products)")):
-        rows = thr.get(key) or []
+def _throughput_panel(ax2, thr: dict, targets: dict | None, kernel: list | None = None) -> None:
+    curves = (("classify", C_RASTER, "dustmap.classify"), ("outcome", C_OUTCOME, "dustmap.outcome (with products)"),
+              ("kernel", C_KERNEL, "dustmap.classify, compiled kernel (numba, DUSTMAP_KERNEL=numba)"))  # fmt: skip
+    for key, color, lab in curves:
+        rows = (kernel if key == "kernel" else thr.get(key)) or []
         if rows:
             ax2.plot([r["batch"] for r in rows], [r["per_second"] for r in rows], marker="o", ms=3.5, lw=1.3, color=color, label=lab)
     if thr.get("scalar_per_second"):
@@ -118,12 +121,13 @@ def _throughput_panel(ax2, thr: dict, targets: dict | None) -> None:
     ax2.legend(fontsize=6.5, loc="lower right", framealpha=0.92)
 
 
-def plot(acc: dict, thr: dict, path, targets: dict | None = None) -> None:
-    """Write the three-panel speed-accuracy chart to ``path`` (PNG, 200 dpi)."""
+def plot(acc: dict, thr: dict, path, targets: dict | None = None, kernel: list | None = None) -> None:
+    """Write the three-panel speed-accuracy chart to ``path`` (PNG, 200 dpi); ``kernel``: the compiled
+    kernel's throughput rows (:mod:`benchmarks.bench_kernel`), drawn if given."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(13.0, 4.8), dpi=200, layout="constrained")
     ax0, ax1, ax2 = fig.subplots(1, 3)
     _accuracy_panels(ax0, ax1, acc)
-    _throughput_panel(ax2, thr, targets)
+    _throughput_panel(ax2, thr, targets, kernel)
     fig.savefig(path, dpi=200)

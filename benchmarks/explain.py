@@ -161,8 +161,33 @@ def _pairs(res: dict) -> str:
     )
 
 
+def _kernel_speedup(res: dict) -> str:
+    k = res.get("kernel") or {}
+    if not k.get("available"):
+        return "Not measured: numba is not installed."
+    sp = "; ".join(f"{s['n']:.0e} collisions: numpy {s['numpy_ns']:.1f} ns, kernel {s['kernel_ns']:.1f} ns per collision ({s['speedup']:.2f}x)" for s in k["speed"])
+    f, o = k["first_use"], k["open_share"]
+    be = k.get("break_even_batch")
+    return (
+        f"`dustmap.classify` with `DUSTMAP_KERNEL=numba` against `=numpy`, the same collisions, taking turns: {sp}.  "
+        f"Mismatches on the whole sample ({k['n_large']:.0e}, every field of the Classification): {sum(k['mismatches'].values())} "
+        "(the equality holds for every input: docs/model.md Sect. 8).  The kernel is one branch-free loop over the "
+        "collisions, generated from the rule tables and vectorized by LLVM: per collision one cube root (Newton steps "
+        "on the bits), three divisions and a square root, the rest comparisons and selects.  It leaves "
+        f"{o['values'] * 100:.2f}% of the collisions to numpy's polygon flags or P_stick and {o['numpy'] * 100:.4f}% to the "
+        "whole numpy path (guard bands, finished per part of 2^18 collisions while in cache).  What remains is "
+        "memory traffic: 40 bytes read and 47 bytes of new result arrays written per collision, whose first touch "
+        "(page faults) is a large part of both paths at 1e7.  First use in a process: "
+        f"`import numba` {f['import_numba_s']:.2f} s; loading the cached kernel (import included) {f['cached_load_s']:.2f} s; "
+        f"compiling it into an empty cache {f['compile_s']:.1f} s (once per machine and kernel source).  "
+        + (f"One batch repays the cached load from {be:.1e} collisions (`auto` loads the kernel from "
+           f"`kernel.COLD_MIN` = {k['cold_min']:.1e}; once loaded it is used from `kernel.WARM_MIN` = {k['warm_min']})." if be else "")
+    )
+
+
 #: target key -> explanation function.
 EXPLAIN = {
+    "kernel_speedup": _kernel_speedup,
     "single_classify_vs_oracle": _single,
     "single_outcome_vs_oracle": _single,
     "default_params_overhead": _single,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from benchmarks.explain import explain, proposals
+from benchmarks.explain import _kernel_speedup, explain, proposals
 
 __all__ = ["render_markdown", "fmt", "prof_table"]
 
@@ -256,7 +256,7 @@ def _accuracy_summary(res: dict) -> list[str]:
 
 
 def _speed_md(res: dict) -> list[str]:
-    """Issue 9, model side: the scalar path, prepared pairs and the compiled kernel (not shipped)."""
+    """Issue 9, model side: the scalar path, prepared pairs and the compiled kernel."""
     if "single" not in res or "pairs" not in res:
         return []
     s, q = res["single"], res["pairs"]
@@ -283,11 +283,8 @@ def _speed_md(res: dict) -> list[str]:
         "(~90 bytes per pair and call: the sorted breakpoints, the outcome tables, the outputs and the copy of v) "
         "and numpy's per-pass cost; the 0.1x target would need a compiled pass (comparisons and look-ups only, so "
         "exact without any floating-point argument).",
-        "* **Compiled kernel** (numba, issue item 3): not shipped in this branch.  The design that can be made exact "
-        "is the one the scalar path uses: thresholds with SIMD-friendly arithmetic, every comparison with an "
-        "approximate threshold guarded by a relative band of 1e-12 (the kernel's and numpy's thresholds differ by "
-        "a few tens of ulp), and the guarded, Exp 18 and P_stick collisions recomputed by the numpy path.  Not "
-        "built and not measured here, so no speed-up is claimed.",
+        "* **Compiled kernel** (`dustmap/model/kernel*.py`, `pip install \"dustmap[fast]\"`, docs/model.md Sect. 8): "
+        + _kernel_speedup(res),
         "",
     ]
 

@@ -25,6 +25,8 @@ import os
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"  # before numpy is imported (OPENBLAS_CORETYPE is left alone)
+# every benchmark measures classify's numpy path; bench_kernel.py compares the compiled kernel with it
+os.environ["DUSTMAP_KERNEL"] = "numpy"
 try:
     _CPU = 0 if 0 in os.sched_getaffinity(0) else min(os.sched_getaffinity(0))
     os.sched_setaffinity(0, {_CPU})
@@ -48,6 +50,7 @@ from benchmarks import (  # noqa: E402
     accuracy,
     bench_batch,
     bench_classify,
+    bench_kernel,
     bench_maps,
     bench_memory,
     bench_outcome,
@@ -133,6 +136,7 @@ STEPS = (
     ("outcome", bench_outcome.run),
     ("single", bench_speed.run_single),
     ("pairs", bench_speed.run_pairs),
+    ("kernel", bench_kernel.run),
     ("memory", bench_memory.run),
     ("batch_formats", bench_batch.run),
     ("panels", bench_maps.run_panels),
@@ -161,13 +165,17 @@ TARGETS = {
     "single_outcome_vs_oracle": (3.0, "max", "x", "`outcome` with all products of one collision / scalar oracle", lambda r: r["single"]["outcome_vs_oracle"]),
     "default_params_overhead": (1.2, "max", "x", "one `classify` call without `params` / with it", lambda r: r["single"]["default_vs_explicit"]),
     "pairs_vs_classify": (0.1, "max", "x", "`Pairs.classify` of 1e6 prepared pairs / full `classify`", lambda r: r["pairs"]["ratio"]),
+    "kernel_speedup": (5.0, "min", "x", "compiled kernel (numba) / numpy path of `classify`, 1e7 collisions", lambda r: r["kernel"].get("speedup_large")),
 }
 
 
 def _targets(res: dict, quick: bool) -> dict:
     out = {}
     for key, (target, kind, unit, desc, value) in TARGETS.items():
-        out[key] = {"description": desc, "unit": unit, **common.verdict(float(value(res)), target, kind)}
+        v = value(res)
+        if v is None:  # not measured here (the kernel without numba)
+            continue
+        out[key] = {"description": desc, "unit": unit, **common.verdict(float(v), target, kind)}
         if quick:
             out[key]["note"] = "quick mode: smaller sizes, not comparable with the targets"
     return out
@@ -186,7 +194,7 @@ def _paths(out: Path | None) -> tuple[Path, Path, Path]:
 
 def _write(res: dict, json_path: Path, md_path: Path, png_path: Path) -> None:
     if "accuracy" in res:
-        chart.plot(res["accuracy"], res["batch_scaling"], png_path, targets=_chart_targets())
+        chart.plot(res["accuracy"], res["batch_scaling"], png_path, targets=_chart_targets(), kernel=res.get("kernel", {}).get("throughput"))
         res["figure"] = str(png_path.relative_to(REPO)) if png_path.is_relative_to(REPO) else str(png_path)
     json_path.write_text(json.dumps(common.clean(res), indent=1) + "\n")
     md_path.write_text(render_markdown(res))

@@ -54,8 +54,11 @@ def _grown(x: np.ndarray, used: int) -> np.ndarray:
     return new
 
 
-def run(mod, arrays, p, r_m) -> dict:
+def run(mod, arrays, p, r_m, stats: dict | None = None) -> dict:
     """Classify the broadcast input arrays with the kernel module ``mod``; returns the flat result arrays.
+
+    ``stats``, if given, counts the open collisions: ``values`` (flags or a probability from numpy)
+    and ``numpy`` (recomputed by the numpy path).
 
     Raises
     ------
@@ -81,7 +84,9 @@ def run(mod, arrays, p, r_m) -> dict:
                 break
             buf = tuple(_grown(x, j) for x in buf)  # the compact buffers are full: double them
         if j:
-            resolve(mod, dict(zip(out, outs)), K, p, r_m, buf[0][:j], buf[1][:j], buf[2][:, :j])
+            counts = resolve(mod, dict(zip(out, outs)), K, p, r_m, buf[0][:j], buf[1][:j], buf[2][:, :j])
+            if stats is not None:
+                stats.update({k: stats.get(k, 0) + x for k, x in zip(("values", "numpy"), counts)})
     return out
 
 _V_OUT = ("label", "alt", "growth", "alt_growth", "prob")
@@ -115,8 +120,11 @@ def _numpy(out: dict, p, r_m, idx, vals) -> None:
         out["alt_growth"][at] = label_growth(alt, ctype, v, p)
 
 
-def resolve(mod, out: dict, K: np.ndarray, p, r_m, idx: np.ndarray, kind: np.ndarray, vals: np.ndarray) -> None:
-    """Finish the open collisions: flat indices ``idx`` into ``out``, their ``kind`` and (5, n) ordered inputs."""
+def resolve(mod, out: dict, K: np.ndarray, p, r_m, idx: np.ndarray, kind: np.ndarray, vals: np.ndarray) -> tuple[int, int]:
+    """Finish the open collisions: flat indices ``idx`` into ``out``, their ``kind`` and (5, n) ordered inputs.
+
+    Returns the numbers finished by ``values_pass`` and by the numpy path.
+    """
     need = kind == NEEDS_VALUES
     fix_idx, fix_vals = idx[~need], vals[:, ~need]
     if need.any():
@@ -124,3 +132,4 @@ def resolve(mod, out: dict, K: np.ndarray, p, r_m, idx: np.ndarray, kind: np.nda
         fix_idx, fix_vals = np.concatenate([fix_idx, more_idx]), np.concatenate([fix_vals, more_vals], axis=1)
     if fix_idx.size:
         _numpy(out, p, r_m, fix_idx, fix_vals)
+    return int(idx.size - fix_idx.size), int(fix_idx.size)
