@@ -24,7 +24,7 @@ import numpy as np
 
 from .classify import CHUNK, MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, _classify_chunk, check_ranges
 from .kernel_forms import CONSTANTS
-from .kernel_source import BLOCK, FLAG_NAMES, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, constant_names
+from .kernel_source import BLOCK, FLAG_NAMES, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES, constant_names
 from .panels import PanelInputs, label_growth
 
 __all__ = ["run", "resolve", "constants", "PART"]
@@ -92,17 +92,28 @@ def run(mod, arrays, p, r_m, stats: dict | None = None) -> dict:
 _V_OUT = ("label", "alt", "growth", "alt_growth", "prob")
 
 
+def _value_arrays(out: dict, p, at, cols) -> list[np.ndarray]:
+    """The polygon flags and probabilities of the compact collisions ``cols`` (at ``at``), each computed by
+    numpy only for the collisions whose rule table uses it (the others get a placeholder, never read)."""
+    ctype = out["ctype"][at]
+    arrays = {name: np.zeros(at.size, dtype=bool) for name in FLAG_NAMES} | {name: np.ones(at.size) for name in PROB_NAMES}
+    for types in set(VALUE_TYPES.values()):
+        sel = np.flatnonzero(ctype == types[0]) if len(types) == 1 else np.flatnonzero(np.isin(ctype, types))
+        if sel.size:
+            c = PanelInputs(*(x[sel] for x in cols), p)  # one object per table: the polygon is counted once
+            for name in (n for n, t in VALUE_TYPES.items() if t == types):
+                arrays[name][sel] = getattr(c, name)
+    return [arrays[name] for name in FLAG_NAMES + PROB_NAMES]
+
+
 def _values(mod, out: dict, K, p, idx, vals) -> tuple[np.ndarray, np.ndarray]:
     """``values_pass`` on the compact collisions ``vals`` (at ``idx``); returns those it leaves to numpy."""
     left = np.zeros(idx.size, dtype=bool)
     for s in range(0, idx.size, CHUNK):
         at, sl = idx[s : s + CHUNK], slice(s, s + CHUNK)
-        mp, mt, v, php, pht = (np.ascontiguousarray(x) for x in vals[:, sl])
-        c = PanelInputs(mp, mt, v, php, pht, p)
-        extra = [np.broadcast_to(np.asarray(getattr(c, f), dtype=bool), at.shape).copy() for f in FLAG_NAMES]
-        extra += [np.broadcast_to(np.asarray(getattr(c, f), dtype=float), at.shape).copy() for f in PROB_NAMES]
+        cols = [np.ascontiguousarray(x) for x in vals[:, sl]]
         res = [np.empty(at.size, dtype=np.int8) for _ in range(4)] + [np.empty(at.size)]
-        if mod.values_pass(mp, mt, v, php, pht, K, *extra, *res):
+        if mod.values_pass(*cols, K, *_value_arrays(out, p, at, cols), *res):
             left[sl] = res[0] == NEEDS_NUMPY
         for k, x in zip(_V_OUT, res):
             out[k][at] = x  # those left to numpy are overwritten next
@@ -126,10 +137,13 @@ def resolve(mod, out: dict, K: np.ndarray, p, r_m, idx: np.ndarray, kind: np.nda
     Returns the numbers finished by ``values_pass`` and by the numpy path.
     """
     need = kind == NEEDS_VALUES
-    fix_idx, fix_vals = idx[~need], vals[:, ~need]
-    if need.any():
-        more_idx, more_vals = _values(mod, out, K, p, idx[need], vals[:, need])
-        fix_idx, fix_vals = np.concatenate([fix_idx, more_idx]), np.concatenate([fix_vals, more_vals], axis=1)
+    if need.all():
+        fix_idx, fix_vals = _values(mod, out, K, p, idx, vals)
+    else:
+        fix_idx, fix_vals = idx[~need], vals[:, ~need]
+        if need.any():
+            more_idx, more_vals = _values(mod, out, K, p, idx[need], vals[:, need])
+            fix_idx, fix_vals = np.concatenate([fix_idx, more_idx]), np.concatenate([fix_vals, more_vals], axis=1)
     if fix_idx.size:
         _numpy(out, p, r_m, fix_idx, fix_vals)
     return int(idx.size - fix_idx.size), int(fix_idx.size)
