@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from test_regression import golden_grid
-from test_scalar_path import CFIELDS, _stability_points
+from test_pairs import assert_same_classification as assert_same
+from test_scalar_path import _stability_points
 
 import dustmap
 from dustmap.model import kernel_source as ks
@@ -30,14 +31,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from benchmarks.common import make_sample  # noqa: E402
 
 PY = types.SimpleNamespace(**ks.python_namespace())
-
-
-def assert_same(a, b):
-    for f in CFIELDS:
-        x, y = getattr(a, f), getattr(b, f)
-        assert x.dtype == y.dtype and x.shape == y.shape, f
-        np.testing.assert_array_equal(x, y, err_msg=f)
-    assert a.p_frag == b.p_frag
 
 
 def check_python(m1, m2, v, phi1, phi2, params, r_m=None):
