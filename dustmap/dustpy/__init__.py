@@ -21,11 +21,12 @@ from __future__ import annotations
 
 from .coupling import DOMAIN_POLICIES, R_M_TOLERANCE, Coupling, CouplingStats, CouplingWarning
 from .mapping import B1_BREAKUP, WEIGHTINGS
-from .simulation import SimulationUpdater, configure, erosion_pairs, excavated_mass, install, probabilities
+from .simulation import SimulationUpdater, configure, erosion_pairs, excavated_mass, install, installed, probabilities
 
 __all__ = [
     "configure",
     "install",
+    "installed",
     "probabilities",
     "Coupling",
     "CouplingStats",

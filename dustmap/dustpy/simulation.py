@@ -27,7 +27,7 @@ import numpy as np
 from ..model.params import Params, load_params
 from .coupling import Coupling, CouplingWarning
 
-__all__ = ["configure", "install", "probabilities", "SimulationUpdater", "erosion_pairs", "excavated_mass"]
+__all__ = ["configure", "install", "installed", "probabilities", "SimulationUpdater", "erosion_pairs", "excavated_mass"]
 
 
 def _params(params) -> Params:
@@ -191,6 +191,16 @@ def install(sim, params: Params | None = None, r_m: float | None = None, *, acti
     if update:
         sim.update()
     return coupling
+
+
+def installed(sim) -> Coupling | None:
+    """The :class:`Coupling` that :func:`install` put into ``sim.dust.p``, or None (DustPy's own model)."""
+    u = getattr(sim.dust.p, "updater", None)
+    for attr in ("updater", "_func"):  # simframe wraps a callable: Heartbeat.updater -> Updater._func
+        if isinstance(u, SimulationUpdater):
+            break
+        u = getattr(u, attr, None)
+    return u.coupling if isinstance(u, SimulationUpdater) else None
 
 
 def probabilities(m, fill=None, vrel=None, params: Params | None = None, r_m: float | None = None, *,

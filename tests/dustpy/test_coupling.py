@@ -214,7 +214,8 @@ def test_configure_and_install():
     with pytest.raises(RuntimeError, match="before sim.initialize"):
         dd.configure(sim)
     coupling = dd.install(sim)
-    assert isinstance(sim.dust.p.updater, dd.SimulationUpdater)
+    assert isinstance(sim.dust.p.updater, dd.SimulationUpdater) and dd.installed(sim) is coupling
+    assert dd.installed(fake_sim()) is None
     assert sim.dust.p.frag.updater is None and sim.dust.p.stick.updater is None
     want = probabilities(sim)
     assert np.array_equal(np.asarray(sim.dust.p.stick), want[0]) and np.array_equal(np.asarray(sim.dust.p.frag), want[1])
