@@ -31,6 +31,7 @@ class _LazyGroup(click.Group):
         "map": ("dustmap.cli.map", "map_command"),
         "params": ("dustmap.cli.params", "params_cmd"),
         "check": ("dustmap.cli.check", "check_cmd"),
+        "census": ("dustmap.cli.census", "census_cmd"),
     }
 
     def invoke(self, ctx):

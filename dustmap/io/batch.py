@@ -21,7 +21,7 @@ chunks are evaluated with one vectorized :func:`dustmap.classify` (or
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Iterator
 
@@ -61,6 +61,7 @@ class Chunk:
     phi1: np.ndarray
     phi2: np.ndarray
     lines: np.ndarray | None = None  # CSV: physical line numbers of the rows
+    extra: dict = field(default_factory=dict)  # optional columns the reader was asked for and found (float64)
 
     def __len__(self) -> int:
         return int(self.m1.size)
@@ -100,18 +101,23 @@ class BatchReader:
         raise NotImplementedError
 
 
-def open_reader(source: str, chunk_rows: int = DEFAULT_CHUNK, stdin: IO[str] | None = None) -> BatchReader:
-    """A chunked reader for ``source`` (a .csv/.txt/.npz path, or ``-`` for CSV on stdin)."""
+def open_reader(source: str, chunk_rows: int = DEFAULT_CHUNK, stdin: IO[str] | None = None,
+                extra: tuple[str, ...] = ()) -> BatchReader:
+    """A chunked reader for ``source`` (a .csv/.txt/.npz path, or ``-`` for CSV on stdin).
+
+    ``extra``: optional numeric columns (e.g. ``"weight"``) read into
+    :attr:`Chunk.extra` where the file has them.
+    """
     from .csvin import CsvReader
     from .npzin import NpzReader
 
     if source == "-":
-        return CsvReader("<stdin>", chunk_rows, stream=stdin if stdin is not None else sys.stdin)
+        return CsvReader("<stdin>", chunk_rows, stream=stdin if stdin is not None else sys.stdin, extra=extra)
     suffix = Path(source).suffix.lower()
     if suffix in (".csv", ".txt"):
-        return CsvReader(source, chunk_rows)
+        return CsvReader(source, chunk_rows, extra=extra)
     if suffix == ".npz":
-        return NpzReader(source, chunk_rows)
+        return NpzReader(source, chunk_rows, extra=extra)
     raise BatchInputError(f"{source}: unknown input format {suffix or '(no suffix)'!r}; use .csv or .npz")
 
 

@@ -35,9 +35,11 @@ class CsvReader(BatchReader):
     numbers.
     """
 
-    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, stream=None):
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, stream=None, extra: tuple[str, ...] = ()):
         super().__init__(source, chunk_rows)
         self.unit = "bytes"
+        self.extra = tuple(extra)  # optional columns, read where the header has them
+        self.found: tuple[str, ...] = REQUIRED
         self._stream = stream
         self._reader = None
         self._line = 0
@@ -134,10 +136,11 @@ class CsvReader(BatchReader):
             raise self._err(
                 f"missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} in the header (found: {found})"
             )
-        for c in REQUIRED:
+        self.found = REQUIRED + tuple(c for c in self.extra if c in names)
+        for c in self.found:
             if names.count(c) > 1:
                 raise self._err(f"column '{c}' appears more than once in the header")
-        return [names.index(c) for c in REQUIRED], len(header)
+        return [names.index(c) for c in self.found], len(header)
 
     def _rows(self, reader, idx, ncol, start):
         """The next chunk's rows (the five input fields only) and their line numbers."""
@@ -167,10 +170,11 @@ class CsvReader(BatchReader):
                 break
             cols = list(zip(*rows))
             del rows
-            arrays = [self._column(name, col, start, lines) for name, col in zip(REQUIRED, cols)]
+            arrays = [self._column(name, col, start, lines) for name, col in zip(self.found, cols)]
             del cols
             self.done = self._position(fh)
-            yield Chunk(start, *arrays, lines=np.asarray(lines, dtype=np.int64))
+            extra = dict(zip(self.found[len(REQUIRED):], arrays[len(REQUIRED):]))
+            yield Chunk(start, *arrays[: len(REQUIRED)], lines=np.asarray(lines, dtype=np.int64), extra=extra)
             start += len(lines)
         if self.total is not None:
             self.done = self.total

@@ -29,6 +29,7 @@ SCHEMAS: dict[str, str] = {
     "outcome": "dustmap-outcome/1",  # a JSON record of dustmap outcome (with products)
     "classify-table": "dustmap-classify-table/1",  # CSV / .npz columns of dustmap classify --input
     "outcome-table": "dustmap-outcome-table/1",  # CSV / .npz columns of dustmap outcome --input
+    "census": "dustmap-census/1",  # the JSON document of dustmap census
 }
 
 #: The first line of a CSV output starts with this.

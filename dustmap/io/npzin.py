@@ -21,10 +21,12 @@ _ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, Runti
 class NpzReader(BatchReader):
     """Read the five arrays of an .npz file member by member, chunk by chunk."""
 
-    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, names: tuple[str, ...] = REQUIRED):
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, names: tuple[str, ...] = REQUIRED,
+                 extra: tuple[str, ...] = ()):
         super().__init__(source, chunk_rows)
         self.unit = "rows"
         self.names = tuple(names)
+        self.extra = tuple(extra)  # optional arrays, read where the archive has them
 
     def _err(self, msg: str) -> BatchInputError:
         return BatchInputError(f"{self.source}: {msg}")
@@ -42,6 +44,7 @@ class NpzReader(BatchReader):
         handles = []
         try:
             members = {n[:-4]: n for n in zf.namelist() if n.endswith(".npy")}
+            self.names += tuple(c for c in self.extra if c in members and c not in self.names)
             missing = [c for c in self.names if c not in members]
             if missing:
                 found = clip(", ".join(sorted(members)) or "(none)", 200)
@@ -100,7 +103,8 @@ class NpzReader(BatchReader):
     def __iter__(self) -> Iterator[Chunk]:
         start = 1
         for arrays in self.arrays():
-            chunk = Chunk(start, *(arrays[name].astype(np.float64) for name in REQUIRED))
+            extra = {k: arrays[k].astype(np.float64) for k in self.extra if k in arrays}
+            chunk = Chunk(start, *(arrays[name].astype(np.float64) for name in REQUIRED), extra=extra)
             start += len(chunk)
             yield chunk
 
