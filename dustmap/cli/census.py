@@ -84,10 +84,10 @@ def _census(source, radius, mass_weighted, params, r_m) -> dict:
     census = Census()
     try:
         inp = open_collisions(source, radius, mass_weighted, r_m=r_m, params=params)
-        for chunk, c, w in weighted_chunks(inp, params):
+        for _, c, w in weighted_chunks(inp, params):
             census.add(c, w)
-        if inp.cell is not None and inp.cell.p_stick.size and not _nan(inp.cell.p_stick):
-            census.add_channels(w, inp.cell.p_stick, inp.cell.p_frag)
+            if inp.cell is not None and not _nan(inp.cell.p_stick):  # a snapshot: one chunk, its pairs
+                census.add_channels(w, inp.cell.p_stick, inp.cell.p_frag)
         return census_document(inp, census, params, inp.r_m)
     except library_errors() as exc:
         raise fail(exc) from None
@@ -107,8 +107,8 @@ def _write(output, doc) -> None:
     from ..io.atomic import AtomicOutput
 
     try:
-        with AtomicOutput(output) as fh:
-            fh.write(json.dumps(doc, allow_nan=False, indent=2) + "\n")
+        with AtomicOutput(output) as out:
+            out.file.write(json.dumps(doc, allow_nan=False, indent=2) + "\n")
     except OSError as exc:
         raise click.ClickException(f"{output}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
 

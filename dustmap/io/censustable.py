@@ -28,15 +28,18 @@ def _table(title: str, rows, columns) -> object:
 
 def render_census(doc: dict, console) -> None:
     """Print a census document (:func:`dustmap.cli.census.census_document`) as tables, largest shares first."""
+    from rich.markup import escape
+
     inp = doc["input"]
     where = ""
     if inp["kind"] == "snapshot":
         t = "" if inp.get("t_yr") is None else f", t = {inp['t_yr']:.4g} yr"
         where = f" at {inp['r_au']:.4g} AU (cell {inp['cell']}{t})"
-    console.print(f"[bold]Census of {inp['file']}[/]{where}: {doc['collisions']} collisions")
-    console.print(f"weight: {inp['weight']}; total {doc['total_weight']:.6g}")
+    line = lambda text: console.print(text, soft_wrap=True)  # noqa: E731
+    line(f"[bold]Census of {escape(inp['file'])}[/]{where}: {doc['collisions']} collisions")
+    line(escape(f"weight: {inp['weight']}; total {doc['total_weight']:.6g}"))
     p = doc["params"]
-    console.print(f"parameters: {p['name']}{' with overrides' if p['overrides'] else ''}, r_m = {doc['r_m']:.10g}")
+    line(escape(f"parameters: {p['name']}{' with overrides' if p['overrides'] else ''}, r_m = {doc['r_m']:.10g}"))
     by = lambda d: sorted(d.items(), key=lambda kv: -kv[1])  # noqa: E731
     outs = [(k, percent(x), DESCRIPTIONS[k]) for k, x in by(doc["outcomes"]) if x > 0]
     console.print(_table("per outcome", outs, [("outcome", "left"), ("share", "right"), ("description", "left")]))
@@ -46,4 +49,4 @@ def render_census(doc: dict, console) -> None:
     console.print(_table("per growth colour of the target", growth, [("growth", "left"), ("share", "right")]))
     if "dustpy" in doc:
         d = doc["dustpy"]
-        console.print("DustPy's own channels in the snapshot: " + ", ".join(f"{k} {percent(d[k])}" for k in ("stick", "frag", "bounce")))
+        line("DustPy's own channels in the snapshot: " + ", ".join(f"{k} {percent(d[k])}" for k in ("stick", "frag", "bounce")))

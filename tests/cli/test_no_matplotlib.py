@@ -1,4 +1,4 @@
-"""`dustmap classify` and `dustmap outcome` never import matplotlib (start-up time).
+"""`dustmap classify`, `dustmap outcome` and `dustmap census` never import matplotlib (start-up time).
 
 Each command runs in a fresh interpreter; afterwards the test inspects
 ``sys.modules``.  The JSON/CSV paths must not import rich's console either
@@ -27,7 +27,8 @@ except SystemExit as exc:
 else:
     code = 0
 heavy = sorted(m for m in sys.modules if m.split(".")[0] == "matplotlib")
-print("\nPROBE " + json.dumps({"code": code, "matplotlib": heavy, "rich_console": "rich.console" in sys.modules}))
+print("\nPROBE " + json.dumps({"code": code, "matplotlib": heavy, "rich_console": "rich.console" in sys.modules,
+                               "h5py": "h5py" in sys.modules, "dustpy": "dustpy" in sys.modules}))
 """
 
 
@@ -115,3 +116,28 @@ def test_python_m_dustmap_does_not_import_matplotlib(cmd):
     res = json.loads(proc.stdout.rstrip().splitlines()[-1][len("PROBE ") :])
     assert res["code"] in (0, None)
     assert res["matplotlib"] == []
+
+
+@pytest.mark.parametrize("fmt", ["json", "table"])
+def test_census_of_a_table_imports_neither_matplotlib_nor_h5py(tmp_path, fmt):
+    """h5py only when a snapshot is read, DustPy never (docs/dustpy.md)."""
+    src = tmp_path / "in.csv"
+    src.write_text("m1,m2,v,phi1,phi2,weight\n1e-3,1,200,0.15,0.64,2\n1,1,50,0.3,0.3,1\n", encoding="utf-8")
+    res = probe("census", src, "--format", fmt, tmp_path=tmp_path)
+    assert res["code"] == 0
+    assert res["matplotlib"] == [] and not res["h5py"] and not res["dustpy"]
+    assert res["rich_console"] == (fmt == "table")
+
+
+@pytest.mark.parametrize("args", [["--help"], ["census", "--help"], ["classify", *SINGLE]])
+def test_start_up_imports_neither_h5py_nor_dustpy(args):
+    res = probe(*args)
+    assert res["code"] == 0 and not res["h5py"] and not res["dustpy"]
+
+
+def test_import_dustmap_and_its_dustpy_module_import_neither():
+    code = "import sys, dustmap, dustmap.dustpy, dustmap.io.snapshot; print(sorted(m for m in ('h5py', 'dustpy', 'matplotlib') if m in sys.modules))"
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120, check=True)
+    assert proc.stdout.strip() == "[]"

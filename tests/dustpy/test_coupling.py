@@ -31,15 +31,6 @@ def velocities(nr, nm, seed=1):
     return 0.5 * (v + v.transpose(0, 2, 1))
 
 
-def test_does_not_import_dustpy():
-    assert "dustpy" not in sys.modules or "dustmap.dustpy" in sys.modules  # importing ours never pulls DustPy in
-    import subprocess
-
-    code = "import sys, dustmap.dustpy; print('dustpy' in sys.modules, 'h5py' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.split() == ["False", "False"]
-
-
 def test_mirrored_from_the_upper_triangle_and_bounded():
     m = grid()
     fill = np.array([np.full(m.size, 0.15), np.full(m.size, 0.64)])
