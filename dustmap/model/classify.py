@@ -87,6 +87,26 @@ def _raise_bad(name, a, is_phi):
     )
 
 
+def _numeric(name: str, x) -> np.ndarray:
+    """``x`` as float64, if it holds real numbers (ints or floats); booleans, complex numbers,
+    dates, strings and objects are refused (a silent conversion would be wrong but plausible)."""
+    if isinstance(x, (bool, np.bool_)):
+        raise InputError(f"{name} must be a number, got a boolean")
+    try:
+        a = np.asarray(x)
+    except (TypeError, ValueError):  # ragged lists and the like
+        raise InputError(f"{name} must be numeric, got {_short(x)}") from None
+    if a.dtype.kind in "fiu":
+        return a.astype(np.float64, copy=False)
+    what = {"b": "booleans", "c": "complex numbers", "M": "dates", "m": "time differences", "U": "strings", "S": "bytes"}
+    raise InputError(f"{name} must be real numbers (int or float), got {what.get(a.dtype.kind, f'dtype {a.dtype}')}")
+
+
+def _short(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def validate_inputs(m1, m2, v, phi1, phi2):
     """Check and broadcast collision inputs; return float64 1-D-or-0-D arrays.
 
@@ -100,13 +120,7 @@ def validate_inputs(m1, m2, v, phi1, phi2):
         domain, but kept so that no intermediate overflows).
     """
     names = ("m1", "m2", "v", "phi1", "phi2")
-    arrs = []
-    for name, x in zip(names, (m1, m2, v, phi1, phi2)):
-        try:
-            a = np.asarray(x, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise InputError(f"{name} must be numeric, got {x!r}") from None
-        arrs.append(a)
+    arrs = [_numeric(name, x) for name, x in zip(names, (m1, m2, v, phi1, phi2))]
     try:
         arrs = np.broadcast_arrays(*arrs)
     except ValueError:

@@ -185,7 +185,7 @@ def test_porous_compact_edge(params):
         ((1.0, 1.0, 1.0, 0.0, 0.5), "phi1 must lie in (0, 1]"),
         ((1.0, 1.0, 1.0, 0.5, 1.5), "phi2 must lie in (0, 1]"),
         ((1.0, float("inf"), 1.0, 0.5, 0.5), "m2 must be finite"),
-        (("heavy", 1.0, 1.0, 0.5, 0.5), "m1 must be numeric"),
+        (("heavy", 1.0, 1.0, 0.5, 0.5), "m1 must be real numbers"),
         (([1.0, 2.0], [1.0, 2.0, 3.0], 1.0, 0.5, 0.5), "same length"),
     ],
 )
@@ -199,3 +199,31 @@ def test_bad_input(args, message):
 def test_bad_input_index_is_reported():
     with pytest.raises(InputError, match=r"first at index 2"):
         classify([1.0, 1.0, -1.0], 1.0, 1.0, 0.5, 0.5)
+
+
+@pytest.mark.parametrize(
+    "bad,words",
+    [
+        (True, "must be a number, got a boolean"),
+        (np.bool_(False), "must be a number, got a boolean"),
+        ([True, False], "got booleans"),
+        (1 + 2j, "got complex numbers"),
+        (np.array(["2020-01-01"], dtype="datetime64[D]"), "got dates"),
+        (np.array([1], dtype="timedelta64[s]"), "got time differences"),
+        ("1.0", "got strings"),
+        (None, "got dtype object"),
+        (np.array([1.0, 2.0], dtype=object), "got dtype object"),
+        ([1, [2]], "must be numeric"),
+    ],
+)
+def test_non_numeric_dtypes_are_refused(bad, words):
+    # issue 12: a bool, a date or a string was silently converted to a float
+    with pytest.raises(InputError, match=words):
+        classify(bad, 1.0, 10.0, 0.5, 0.5)
+    with pytest.raises(InputError, match=words):
+        dustmap.outcome(1.0, bad, 10.0, 0.5, 0.5)
+
+
+def test_integer_and_float32_inputs_are_numbers():
+    c = classify(np.array([1, 2]), np.int32(3), np.float32(10.0), 0.5, np.array([0.5, 0.5], dtype=np.float16))
+    assert c.label_names.tolist() == classify([1.0, 2.0], 3.0, 10.0, 0.5, [0.5, 0.5]).label_names.tolist()
