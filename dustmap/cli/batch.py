@@ -15,7 +15,45 @@ import click
 
 from .common import OneLineUsageError, fail, library_errors, silence_stdout, stderr_isatty
 
-__all__ = ["batch_options", "check_batch_options", "run_batch"]
+__all__ = ["collision_command", "batch_options", "check_batch_options", "run_batch"]
+
+
+def collision_command(name: str):
+    """The shared front of ``classify`` and ``outcome``: the values, ``--params/--set/--rm``,
+    ``--format``, ``--jsonl`` and the batch options, in that order."""
+    from .common import COMMAND_CONTEXT, Command, params_options
+
+    def wrap(f):
+        f = batch_options(f)
+        f = click.option("--jsonl", is_flag=True, help="JSON lines: one compact JSON object per collision.")(f)
+        f = click.option(
+            "--format", "fmt", type=click.Choice(["table", "json", "csv"]), default=None,
+            help="Output format.  [default: table for one collision, csv for --input (or the --output suffix)]",
+        )(f)
+        f = click.argument("values", nargs=-1, metavar="M1 M2 V PHI1 PHI2")(f)
+        f = params_options(f)
+        return click.command(name, cls=Command, context_settings=COMMAND_CONTEXT)(f)
+
+    return wrap
+
+
+def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet):
+    """Check the options of a collision command; run a batch, or return (values, params) of one collision."""
+    from .common import effective_params, parse_values
+
+    parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
+    if jsonl and fmt not in (None, "json"):
+        raise OneLineUsageError(f"--jsonl conflicts with --format {fmt}")
+    check_batch_options(input_path, output, chunk_size, no_echo)
+    if input_path is not None and parsed is not None:
+        raise OneLineUsageError("give either M1 M2 V PHI1 PHI2 or --input FILE, not both")
+    if input_path is not None and fmt == "table":
+        raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
+    params = effective_params(params_path, set_items, r_m)
+    if input_path is not None:
+        run_batch(kind, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m)
+        return None
+    return parsed, params
 
 
 def batch_options(f):

@@ -4,38 +4,15 @@ from __future__ import annotations
 
 import sys
 
-import click
-
 from ..model.classify import InputError, classify
-from .batch import batch_options, check_batch_options, run_batch
-from .common import (
-    COMMAND_CONTEXT,
-    Command,
-    OneLineUsageError,
-    console,
-    effective_params,
-    fail,
-    params_options,
-    parse_values,
-    print_json,
-)
+from .batch import collision_command, route
+from .common import console, fail, print_json
 
 __all__ = ["classify_cmd"]
 
 
-@click.command("classify", cls=Command, context_settings=COMMAND_CONTEXT)
-@params_options
-@click.argument("values", nargs=-1, metavar="M1 M2 V PHI1 PHI2")
-@click.option(
-    "--format",
-    "fmt",
-    type=click.Choice(["table", "json", "csv"]),
-    default=None,
-    help="Output format.  [default: table for one collision, csv for --input (or the --output suffix)]",
-)
-@click.option("--jsonl", is_flag=True, help="JSON lines: one compact JSON object per collision.")
-@batch_options
-def classify_cmd(values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet):
+@collision_command("classify")
+def classify_cmd(**opts):
     """Classify a collision: its type and outcome label(s) with probabilities.
 
     \b
@@ -52,19 +29,9 @@ def classify_cmd(values, params_path, set_items, r_m, fmt, jsonl, input_path, ou
     Batch row numbers in error messages count data rows after the header
     (row 1 = first collision).
     """
-    parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
-    if jsonl and fmt not in (None, "json"):
-        raise OneLineUsageError(f"--jsonl conflicts with --format {fmt}")
-    check_batch_options(input_path, output, chunk_size, no_echo)
-    if input_path is not None:
-        if parsed is not None:
-            raise OneLineUsageError("give either M1 M2 V PHI1 PHI2 or --input FILE, not both")
-        if fmt == "table":
-            raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
-        params = effective_params(params_path, set_items, r_m)
-        run_batch("classify", input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m)
-        return
-    _classify_one(parsed, effective_params(params_path, set_items, r_m), r_m, fmt, jsonl)
+    one = route("classify", **opts)
+    if one is not None:
+        _classify_one(*one, opts["r_m"], opts["fmt"], opts["jsonl"])
 
 
 def _classify_one(parsed, params, r_m, fmt, jsonl) -> None:

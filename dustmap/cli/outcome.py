@@ -2,38 +2,17 @@
 
 from __future__ import annotations
 
-import click
+import sys
 
 from ..model.classify import InputError
-from .batch import batch_options, check_batch_options, run_batch
-from .common import (
-    COMMAND_CONTEXT,
-    Command,
-    OneLineUsageError,
-    console,
-    effective_params,
-    fail,
-    params_options,
-    parse_values,
-    print_json,
-)
+from .batch import collision_command, route
+from .common import console, fail, print_json
 
 __all__ = ["outcome_cmd"]
 
 
-@click.command("outcome", cls=Command, context_settings=COMMAND_CONTEXT)
-@params_options
-@click.argument("values", nargs=-1, metavar="M1 M2 V PHI1 PHI2")
-@click.option(
-    "--format",
-    "fmt",
-    type=click.Choice(["table", "json", "csv"]),
-    default=None,
-    help="Output format.  [default: table for one collision, csv for --input (or the --output suffix)]",
-)
-@click.option("--jsonl", is_flag=True, help="JSON lines: one compact JSON object per collision.")
-@batch_options
-def outcome_cmd(values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet):
+@collision_command("outcome")
+def outcome_cmd(**opts):
     """Report a collision in full: type, outcomes, products and equations.
 
     \b
@@ -54,19 +33,9 @@ def outcome_cmd(values, params_path, set_items, r_m, fmt, jsonl, input_path, out
       dustmap outcome 1 1 50 0.3 0.3 --format json
       dustmap outcome --input collisions.csv --output products.npz
     """
-    parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
-    if jsonl and fmt not in (None, "json"):
-        raise OneLineUsageError(f"--jsonl conflicts with --format {fmt}")
-    check_batch_options(input_path, output, chunk_size, no_echo)
-    params = effective_params(params_path, set_items, r_m)
-    if input_path is not None:
-        if parsed is not None:
-            raise OneLineUsageError("give either M1 M2 V PHI1 PHI2 or --input FILE, not both")
-        if fmt == "table":
-            raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
-        run_batch("outcome", input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m)
-        return
-    _outcome_one(parsed, params, r_m, fmt, jsonl)
+    one = route("outcome", **opts)
+    if one is not None:
+        _outcome_one(*one, opts["r_m"], opts["fmt"], opts["jsonl"])
 
 
 def _outcome_one(parsed, params, r_m, fmt, jsonl) -> None:
@@ -81,8 +50,6 @@ def _outcome_one(parsed, params, r_m, fmt, jsonl) -> None:
     if jsonl or fmt == "json":
         print_json(outcome_record(o, params, 0, meta("outcome", params)), compact=jsonl)
     elif fmt == "csv":
-        import sys
-
         import numpy as np
 
         from ..io.batch import Chunk

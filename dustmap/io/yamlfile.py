@@ -25,6 +25,7 @@ else of dustmap), so every layer may use it.
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,7 @@ __all__ = [
     "MAX_YAML_BYTES",
     "MAX_QUOTE",
     "parse_number",
+    "as_number",
     "short",
     "clip",
     "safe_yaml_load",
@@ -60,6 +62,23 @@ def parse_number(text: str) -> float | None:
     """
     s = text.strip()
     return float(s) if FLOAT_RE.match(s) else None
+
+
+def as_number(value: Any) -> float | None:
+    """``value`` as a float if it is a number (int, float or decimal text), else None.
+
+    Booleans are not numbers; an integer too large for a float is ``inf`` (the
+    callers then say it must be finite).  The one definition used by the
+    parameter files, ``--set`` and the experiment table.
+    """
+    if isinstance(value, str):
+        value = parse_number(value)
+    if value is None or isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
 
 
 def clip(text: str, limit: int = MAX_QUOTE) -> str:

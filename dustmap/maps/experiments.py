@@ -46,7 +46,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file, short
+from ..io.yamlfile import as_number, read_yaml_file, short
 from ..model.outcomes import LABELS as OUTCOMES
 from .settings import PANEL_ORDER as PANELS
 
@@ -157,17 +157,12 @@ def _check_keys(raw: Mapping[str, Any], required: Iterable[str], optional: Itera
 
 
 def _positive_float(value: Any, key: str, where: str) -> float:
-    if isinstance(value, str) and parse_number(value) is not None:
-        value = parse_number(value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    number = as_number(value)  # the one definition of a number (dustmap.io.yamlfile)
+    if number is None:
         raise ExperimentsError(f"{where}: '{key}' must be a number, got {short(value)}")
-    try:
-        value = float(value)
-    except OverflowError:  # an integer too large for a float
-        value = math.inf
-    if not math.isfinite(value) or value <= 0.0:
-        raise ExperimentsError(f"{where}: '{key}' must be a finite number > 0, got {short(value)}")
-    return value
+    if not math.isfinite(number) or number <= 0.0:
+        raise ExperimentsError(f"{where}: '{key}' must be a finite number > 0, got {short(number)}")
+    return number
 
 
 def _str_list(value: Any, key: str, allowed: tuple[str, ...], where: str, *, nonempty: bool) -> tuple[str, ...]:

@@ -31,7 +31,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load, short, yaml_error_text
+from ..io.yamlfile import as_number, read_yaml_file, safe_yaml_load, short, yaml_error_text
 from .parameters import ORDERED_PAIRS, PARAM_SPECS, PARAMETERS, POS, ParamSpec
 
 __all__ = [
@@ -162,18 +162,13 @@ def _check_keys(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
 
 
 def _coerce_float(key: str, value: Any, where: str) -> float:
-    """A number (int, float, or decimal text: :func:`dustmap.io.yamlfile.parse_number`), finite."""
-    if isinstance(value, str):
-        value = parse_number(value) if parse_number(value) is not None else value
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    """A number (:func:`dustmap.io.yamlfile.as_number`), finite."""
+    number = as_number(value)
+    if number is None:
         raise ParameterError(f"{where}: parameter '{key}' must be a number, got {short(value)}")
-    try:
-        value = float(value)
-    except OverflowError:  # an integer too large for a float
-        value = math.inf
-    if not math.isfinite(value):
-        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {short(value)}")
-    return value
+    if not math.isfinite(number):
+        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {short(number)}")
+    return number
 
 
 def _check_bounds(key: str, value: float, bounds: tuple, where: str) -> None:
