@@ -5,6 +5,8 @@ Library entry points::
     from dustmap import classify, outcome, load_params
     c = classify(m1, m2, v, phi1, phi2)      # types and outcome labels, vectorized
     o = outcome(m1, m2, v, phi1, phi2)       # plus products of every outcome
+    pairs = Pairs(m1, m2, phi1, phi2)        # fixed pairs, new velocities each step
+    c = pairs.classify(v)                    # == classify(m1, m2, v, phi1, phi2)
 
 Units are CGS (g, cm s^-1).  The model and every interpretation of the paper
 are documented in ``docs/model.md``; the package layout in
@@ -24,6 +26,7 @@ __version__ = "0.1.0"
 __all__ = [
     "classify",
     "outcome",
+    "Pairs",
     "load_params",
     "available_params",
     "Params",
@@ -38,3 +41,13 @@ __all__ = [
     "OUTCOMES",
     "__version__",
 ]
+
+
+def __getattr__(name):
+    # Pairs is imported on first use: it is not needed on the CLI's start-up path
+    if name == "Pairs":
+        from .model.pairs import Pairs
+
+        return Pairs
+    raise AttributeError(f"module 'dustmap' has no attribute {name!r}")
+
