@@ -75,7 +75,7 @@ class CouplingStats:
 
 
 class _Unprepared:
-    """:class:`dustmap.Pairs`'s ``classify(v)`` on :func:`dustmap.classify`: one-shot use, or a dustmap without Pairs."""
+    """:class:`dustmap.Pairs`'s ``classify(v)`` on :func:`dustmap.classify`, for one call (nothing to prepare)."""
 
     def __init__(self, m1, m2, phi1, phi2, params, r_m):
         self._args = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (m1, m2, phi1, phi2)))
@@ -87,14 +87,13 @@ class _Unprepared:
 
 
 def prepare_pairs(m1, m2, phi1, phi2, params, r_m, prepared: bool = True):
-    """Fixed pairs to classify for new velocities: :class:`dustmap.Pairs` (thresholds computed once)
-    if ``prepared`` and this dustmap has it, else a stand-in that calls :func:`dustmap.classify` each time."""
-    import dustmap
-
-    pairs_cls = getattr(dustmap, "Pairs", None) if prepared else None
-    if pairs_cls is None:
+    """Fixed pairs to classify for new velocities: :class:`dustmap.Pairs` (order, type and thresholds
+    computed once, ~10 classify calls) if ``prepared``, else a stand-in calling :func:`dustmap.classify`."""
+    if not prepared:
         return _Unprepared(m1, m2, phi1, phi2, params, r_m)
-    return pairs_cls(m1, m2, phi1, phi2, params=params, r_m=r_m)
+    from ..model.pairs import Pairs
+
+    return Pairs(m1, m2, phi1, phi2, params=params, r_m=r_m)
 
 
 def _check_choice(name, value, allowed):
@@ -129,7 +128,8 @@ class Coupling:
         ValueError, or nothing.
     prepared : bool
         Prepare the pairs with :class:`dustmap.Pairs` (worth it from about a
-        dozen calls on); False classifies from scratch every call.
+        dozen calls on: docs/grid-codes.md); False classifies from scratch
+        every call (what a single :func:`probabilities` call does).
     """
 
     def __init__(self, m, params: Params | None = None, r_m: float | None = None, *, erosion=None,
