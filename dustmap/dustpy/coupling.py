@@ -24,10 +24,10 @@ import numpy as np
 
 from ..model.classify import MODEL_MASS_RANGE, MODEL_VELOCITY_RANGE, VELOCITY_LIMITS
 from ..model.classify import classify as _classify
-from ..model.outcome import outcome as _outcome
+from ..model.outcome import compute_products
 from ..model.outcomes import LABELS
 from ..model.params import Params, load_params
-from .mapping import B1_BREAKUP, NEEDS_PRODUCTS, WEIGHTINGS, BranchProducts, branch_products, branch_weights, clipped, combine
+from .mapping import B1_BREAKUP, WEIGHTINGS, BranchProducts, branch_products, branch_weights, clipped, combine, needs_products
 
 __all__ = ["Coupling", "CouplingStats", "CouplingWarning", "R_M_TOLERANCE", "DOMAIN_POLICIES", "prepare_pairs"]
 
@@ -271,30 +271,31 @@ class Coupling:
 
     def _weights(self, c, idx):
         """(p_stick, p_frag) of the pairs at flat indices ``idx`` of the classification ``c``."""
-        take = {k: np.ravel(getattr(c, k))[idx] for k in ("label", "alt_label", "p_label", "mp", "mt", "phip", "phit", "v")}
+        keys = ("ctype", "label", "alt_label", "p_label", "mp", "mt", "phip", "phit", "v")
+        take = {k: np.ravel(getattr(c, k))[idx] for k in keys}
         lab, alt = take["label"], take["alt_label"]
         ero = np.broadcast_to(self.erosion, c.label.shape).ravel()[idx]
-        first, second = self._products(take) if self.weighting == "mass" else (None, None)
+        mass = self.weighting == "mass"
+        first, second = (self._products(take, lab), self._products(take, alt)) if mass else (None, None)
         opts = dict(X=self.excavated_mass, weighting=self.weighting, b1_breakup=self.b1_breakup, p_breakup=float(c.p_frag))
         w1 = branch_weights(lab, ero, products=first, **opts)
         w2 = branch_weights(alt, ero, products=second, **opts)
         self.stats.labels = {LABELS[k]: int(n) for k, n in enumerate(np.bincount(lab, minlength=len(LABELS))) if n}
-        self.stats.clipped = 0 if first is None else int((clipped(first, lab, ero, self.excavated_mass)).sum())
+        self.stats.clipped = int(clipped(first, lab, ero, self.excavated_mass).sum()) if mass else 0
         return combine(take["p_label"], alt >= 0, w1, w2)
 
-    def _products(self, take):
-        """BranchProducts of the first-listed and alternative outcomes, from :func:`dustmap.outcome`
-        on the pairs whose outcome needs them (S4, B2, F2, F3); zeros elsewhere."""
-        lab, alt, mp, mt = take["label"], take["alt_label"], take["mp"], take["mt"]
-        need = np.isin(lab, NEEDS_PRODUCTS) | np.isin(alt, NEEDS_PRODUCTS)
-        n = lab.size
-        out = [BranchProducts(np.zeros(n), np.ones(n, dtype=bool), np.zeros(n)) for _ in range(2)]
-        if not need.any():
-            return out
-        o = _outcome(*(take[k][need] for k in ("mp", "mt", "v", "phip", "phit")), params=self.params, r_m=self.r_m)
-        for b, prod in zip(out, (o.primary, o.alternative)):
-            got = branch_products(prod, mp[need], mt[need])
-            b.e[need], b.consumed[need], b.frag_fraction[need] = got.e, got.consumed, got.frag_fraction
+    def _products(self, take, label) -> BranchProducts:
+        """BranchProducts of the outcome branch ``label`` where it is S4, B2, F2 or F3 (the mass weights
+        need them), from the model's own products functions; zeros elsewhere."""
+        need = needs_products(label)
+        n = label.size
+        out = BranchProducts(np.zeros(n), np.ones(n, dtype=bool), np.zeros(n))
+        if need.any():
+            sub = {k: take[k][need] for k in ("ctype", "mp", "mt", "v", "phip", "phit")}
+            prod = compute_products(label[need], sub["ctype"], sub["mp"], sub["mt"], sub["v"], sub["phip"],
+                                    sub["phit"], self.params)
+            got = branch_products(prod, sub["mp"], sub["mt"])
+            out.e[need], out.consumed[need], out.frag_fraction[need] = got.e, got.consumed, got.frag_fraction
         return out
 
     def _mirror(self, x) -> np.ndarray:

@@ -47,10 +47,10 @@ from ..model.outcomes import LABEL_CODES
 __all__ = [
     "WEIGHTINGS",
     "B1_BREAKUP",
-    "NEEDS_PRODUCTS",
     "BranchProducts",
     "branch_products",
     "branch_weights",
+    "needs_products",
     "combine",
     "clipped",
 ]
@@ -59,12 +59,25 @@ __all__ = [
 WEIGHTINGS = ("mass", "event")
 #: Where the P_frag breakup part of B1 (Sect. 3 B1, D10) goes.
 B1_BREAKUP = ("bounce", "frag")
-#: Labels whose mass weights need the outcome's products.
-NEEDS_PRODUCTS = tuple(LABEL_CODES[k] for k in ("S4", "B2", "F2", "F3"))
 
-_S = tuple(LABEL_CODES[k] for k in ("S1", "S2", "S3"))
-_EVENT_FRAG = tuple(LABEL_CODES[k] for k in ("S4", "F1", "F2", "F3"))
-_B1, _F1 = LABEL_CODES["B1"], LABEL_CODES["F1"]
+_B1, _F1, _B2 = LABEL_CODES["B1"], LABEL_CODES["F1"], LABEL_CODES["B2"]
+
+
+def _table(labels) -> np.ndarray:
+    """Lookup table over label codes -1 .. 8 (index code + 1): True for ``labels``."""
+    t = np.zeros(len(LABEL_CODES) + 1, dtype=bool)
+    t[[LABEL_CODES[k] + 1 for k in labels]] = True
+    return t
+
+
+_STICKS = _table(("S1", "S2", "S3"))
+_EVENT_FRAG = _table(("S4", "F1", "F2", "F3"))
+_NEEDS = _table(("S4", "B2", "F2", "F3"))
+
+
+def needs_products(label) -> np.ndarray:
+    """True where the outcome ``label`` (codes, -1 = none) needs its products for the mass weights."""
+    return _NEEDS[np.asarray(label, dtype=np.intp) + 1]
 
 
 @dataclass(frozen=True)
@@ -137,16 +150,17 @@ def branch_weights(label, erosion, X: float, weighting: str = "mass", b1_breakup
         In [0, 1], ``stick + frag <= 1`` (the rest bounces).
     """
     label = np.asarray(label)
+    code = label.astype(np.intp) + 1
     erosion = np.asarray(erosion, dtype=bool)
-    stick = np.isin(label, _S).astype(float)
+    stick = _STICKS[code].astype(float)
     frag = np.zeros(label.shape)
     if b1_breakup == "frag":
         frag[label == _B1] = p_breakup
     if weighting == "event":
-        frag[np.isin(label, _EVENT_FRAG)] = 1.0
+        frag[_EVENT_FRAG[code]] = 1.0
         return stick, frag
     frag[label == _F1] = 1.0
-    need = np.isin(label, NEEDS_PRODUCTS)
+    need = _NEEDS[code]
     if not need.any():
         return stick, frag
     if products is None:
@@ -156,7 +170,7 @@ def branch_weights(label, erosion, X: float, weighting: str = "mass", b1_breakup
     full = need & ~erosion
     w = np.clip(products.frag_fraction[full], 0.0, 1.0)
     # B2 in a full-fragmentation pair (only where DustPy's split differs from r_m): nothing to match, bounce
-    is_b2 = label[full] == LABEL_CODES["B2"]
+    is_b2 = label[full] == _B2
     stick[full] = np.where(is_b2, 0.0, 1.0 - w)
     frag[full] = np.where(is_b2, 0.0, w)
     return stick, frag
@@ -170,5 +184,5 @@ def combine(p_label, has_alt, first: tuple, second: tuple):
 
 def clipped(products: BranchProducts, label, erosion, X: float) -> np.ndarray:
     """True where an erosion pair's outcome removes more than X m_p from the target (DustPy's limit)."""
-    need = np.isin(np.asarray(label), NEEDS_PRODUCTS) & np.asarray(erosion, dtype=bool)
+    need = needs_products(label) & np.asarray(erosion, dtype=bool)
     return need & (products.e > X)

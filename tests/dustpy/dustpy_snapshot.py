@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from optional import needs
 
 AU = 1.495978707e13
 PAIRS = {(0, 0): 1e-3, (0, 1): 1e-3, (1, 1): 50.0, (0, 2): 500.0, (1, 2): 500.0, (2, 2): 1e3}
@@ -51,7 +52,7 @@ def snapshot_arrays() -> dict:
 
 
 def write_snapshot(path, arrays=None, drop=(), extra=None) -> str:
-    h5py = pytest.importorskip("h5py", reason="h5py is not installed (pip install 'dustmap[hdf5]')")
+    h5py = needs("h5py")
     arrays = dict(snapshot_arrays() if arrays is None else arrays)
     arrays.update(extra or {})
     with h5py.File(path, "w") as h:

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from optional import needs
 from click.testing import CliRunner
 from dustpy_snapshot import RATES, snapshot_arrays, write_snapshot, snapshot  # noqa: F401 (fixture)
 
@@ -79,7 +80,7 @@ def test_table_file_and_rm(tmp_path):
 )
 def test_bad_inputs_are_one_line_errors(tmp_path, make, args, message):
     if make in ("text", "nokernel", "good"):
-        pytest.importorskip("h5py", reason="h5py is not installed")
+        needs("h5py")
     path = {
         "text": lambda p: (p.write_text("not hdf5"), p)[1],
         "nokernel": lambda p: write_snapshot(p, drop=("dust/kernel",)),

@@ -22,7 +22,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pytest.importorskip("dustpy", reason="DustPy is not installed (pip install dustpy; CI installs it)")
+from optional import needs
+
+needs("dustpy")
 
 import dustmap  # noqa: E402
 import dustmap.dustpy as dd  # noqa: E402

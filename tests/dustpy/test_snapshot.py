@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+from optional import needs
 from dustpy_snapshot import M, RATES, snapshot_arrays, write_snapshot, snapshot  # noqa: F401 (fixture)
 
 from dustmap.io.snapshot import SnapshotError, read_cell
@@ -35,7 +36,7 @@ def test_radius_outside_the_interior_cells(snapshot, radius):
 
 
 def test_not_hdf5(tmp_path):
-    pytest.importorskip("h5py", reason="h5py is not installed")
+    needs("h5py")
     bad = tmp_path / "data0001.hdf5"
     bad.write_text("m1,m2,v,phi1,phi2\n")
     with pytest.raises(SnapshotError, match="not an HDF5 file"):
