@@ -111,20 +111,16 @@ def quantile_size(a, sigma, q: float) -> float:
 
 
 def census(snapshot: str, radius_au: float = 1.0) -> dict:
-    """Shares of the mass-weighted collision rate per outcome at ``radius_au`` (as ``dustmap census --mass-weighted``)."""
-    from dustmap.io.collisions import open_collisions, weighted_chunks
-    from dustmap.maps.census import Census
+    """Shares of the mass-weighted collision rate at ``radius_au`` (``dustmap census --mass-weighted``)."""
+    from dustmap.io.collisions import open_collisions, take_census
 
-    cen = Census()
-    for _, c, w in weighted_chunks(open_collisions(snapshot, radius_au, mass_weighted=True)):
-        cen.add(c, w)
-    return cen.shares()
+    return take_census(open_collisions(snapshot, radius_au, mass_weighted=True)).shares()
 
 
 def draw(fig, data: dict) -> dict:
     """Size distributions at the end (left) and a_99 against time (right) at ~1 AU, onto a bare Figure."""
-    ax1 = fig.add_axes((0.08, 0.14, 0.39, 0.76))
-    ax2 = fig.add_axes((0.58, 0.14, 0.39, 0.76))
+    ax1 = fig.add_axes((0.08, 0.17, 0.39, 0.73))
+    ax2 = fig.add_axes((0.58, 0.17, 0.39, 0.73))
     for model, d in data.items():
         dlog = np.log10(d["m"][1] / d["m"][0])  # bin width in log10 m
         lab = model if MODELS[model] is None else f"dustmap, {model} (phi = {MODELS[model]:g})"
@@ -135,14 +131,14 @@ def draw(fig, data: dict) -> dict:
         ax2.loglog(d["t"], a99, "o-", ms=3, color=COLOURS[model], label=lab, lw=1.2)
     r = next(iter(data.values()))["r"]
     t_end = next(iter(data.values()))["t"][-1]
-    ax1.set_ylim(1e-6, None)
+    ax1.set_ylim(1e-6, 1e4)
     ax1.set_xlabel("particle radius a [cm]")
     ax1.set_ylabel(r"$\sigma$ [g cm$^{-2}$ per dex in mass]")
     ax1.set_title(f"size distributions at {r:.2f} AU, t = {t_end:.0f} yr", fontsize=9)
     ax2.set_xlabel("t [yr]")
     ax2.set_ylabel(r"$a_{99}$ [cm] (99 % of the mass in smaller grains)")
     ax2.set_title(f"largest size at {r:.2f} AU", fontsize=9)
-    ax2.legend(fontsize=7, loc="upper left", frameon=False)
+    ax1.legend(fontsize=7, loc="upper right", frameon=False)
     fig.text(0.5, 0.015, "DustPy 12 cells 0.5-3 AU, masses 1e-12-1e2 g; dustmap: Güttler et al. (2010) Table 2, "
              "filling factors held fixed (DustPy does not evolve them)", ha="center", fontsize=6.5, color="0.3")
     return {"sizes": ax1, "largest": ax2}
@@ -155,13 +151,16 @@ def report(data: dict, runs: dict) -> None:
         a99 = quantile_size(d["a"][-1], d["sigma"][-1], 0.99)
         top = d["sigma"][-1][-3:].sum() / d["sigma"][-1].sum()
         s = census(d["last"])
-        main = sorted(s["outcomes"].items(), key=lambda kv: -kv[1])[:2]
+        if MODELS[model] is None:  # DustPy's own model: its own channels
+            shares = ", ".join(f"{k} {100 * s['dustpy'][k]:.3g} %" for k in ("stick", "frag", "bounce"))
+        else:
+            shares = ", ".join(f"{k} {100 * x:.3g} %" for k, x in sorted(s["outcomes"].items(), key=lambda kv: -kv[1])[:2])
         run_ = runs[model]
         extra = "" if "calls" not in run_ else (f"; coupling {run_['coupling_seconds']:.1f} s in {run_['calls']} updates, "
                                                 f"pairs prepared {run_['preparations']}x")
         print(f"{model:8s} at {d['r']:.2f} AU, t = {d['t'][-1]:.0f} yr: a_50 = {a50 * 1e4:.0f} um, a_99 = {a99 * 1e4:.0f} um, "
-              f"{top:.1e} of the mass in the top 3 bins; mass-weighted collision rate: "
-              + ", ".join(f"{k} {100 * x:.3g} %" for k, x in main) + f" (run {run_['seconds']:.0f} s{extra})")
+              f"{top:.1e} of the mass in the top 3 bins; mass-weighted collision rate: {shares} "
+              f"(run {run_['seconds']:.0f} s{extra})")
 
 
 def main(argv=None) -> int:

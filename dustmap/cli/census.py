@@ -78,27 +78,15 @@ def census_document(inp, census, params, r_m_used) -> dict:
 
 
 def _census(source, radius, mass_weighted, params, r_m) -> dict:
-    from ..io.collisions import open_collisions, weighted_chunks
-    from ..maps.census import Census
+    from ..io.collisions import open_collisions, take_census
 
-    census = Census()
     try:
         inp = open_collisions(source, radius, mass_weighted, r_m=r_m, params=params)
-        for _, c, w in weighted_chunks(inp, params):
-            census.add(c, w)
-            if inp.cell is not None and not _nan(inp.cell.p_stick):  # a snapshot: one chunk, its pairs
-                census.add_channels(w, inp.cell.p_stick, inp.cell.p_frag)
-        return census_document(inp, census, params, inp.r_m)
+        return census_document(inp, take_census(inp, params), params, inp.r_m)
     except library_errors() as exc:
         raise fail(exc) from None
     except ValueError as exc:  # no collisions with a weight > 0
         raise click.ClickException(f"{source}: {exc}") from None
-
-
-def _nan(x) -> bool:
-    import numpy as np
-
-    return bool(np.isnan(x).any())
 
 
 def _write(output, doc) -> None:

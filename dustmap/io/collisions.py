@@ -28,7 +28,7 @@ import numpy as np
 from .batch import DEFAULT_CHUNK, BatchInputError, BatchReader, Chunk, evaluate_chunks, open_reader
 from .snapshot import CellCollisions, is_snapshot_path, read_cell
 
-__all__ = ["CollisionInput", "PairChunk", "weighted_chunks", "open_collisions", "radius_text"]
+__all__ = ["CollisionInput", "PairChunk", "weighted_chunks", "open_collisions", "radius_text", "take_census", "take_overlay"]
 
 _YEAR = 365.25 * 86400.0
 
@@ -129,6 +129,29 @@ def weighted_chunks(inp: CollisionInput, params=None):
     """Yield ``(chunk, classification, weights)`` for each chunk of ``inp`` (one classify call each)."""
     for chunk, c in evaluate_chunks(inp.reader, params=params, r_m=inp.r_m):
         yield chunk, c, _weights(inp, chunk)
+
+
+def take_census(inp: CollisionInput, params=None):
+    """The :class:`~dustmap.maps.census.Census` of ``inp``'s collisions (and, for a snapshot, of DustPy's
+    own channels of them).  Raises :class:`BatchInputError` for a bad row."""
+    from ..maps.census import Census
+
+    census = Census()
+    for _, c, w in weighted_chunks(inp, params):
+        census.add(c, w)
+        if inp.cell is not None and not np.isnan(inp.cell.p_stick).any():  # a snapshot: one chunk, its pairs
+            census.add_channels(w, inp.cell.p_stick, inp.cell.p_frag)
+    return census
+
+
+def take_overlay(inp: CollisionInput, params=None, settings=None, bins=None):
+    """The :class:`~dustmap.maps.overlay.Overlay` of ``inp``'s collisions on the axes of ``settings``."""
+    from ..maps.overlay import DEFAULT_BINS, Overlay
+
+    overlay = Overlay(settings, DEFAULT_BINS if bins is None else bins)
+    for _, c, w in weighted_chunks(inp, params):
+        overlay.add(c, w)
+    return overlay
 
 
 def radius_text(inp: CollisionInput) -> str:

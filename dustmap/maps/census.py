@@ -83,7 +83,7 @@ class Census:
         """Add the weights split by DustPy's own channels of the same collisions (a snapshot's p.stick, p.frag)."""
         w = np.ravel(np.asarray(weights, dtype=float))
         s, f = np.ravel(p_stick), np.ravel(p_frag)
-        got = np.array([(w * s).sum(), (w * f).sum(), (w * (1.0 - s - f)).sum()])
+        got = np.array([(w * s).sum(), (w * f).sum(), (w * np.clip(1.0 - s - f, 0.0, None)).sum()])  # rest: bounce (>= 0 up to round-off)
         self.channels = got if self.channels is None else self.channels + got
 
     def shares(self) -> dict:

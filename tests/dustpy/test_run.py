@@ -9,10 +9,12 @@ Table 2's epsilon = 0.05).  What the model predicts, and is asserted:
   equal-mass pairs bounce (B1) at ~1e-6 g (a ~ 60 um); nothing grows further
   and nothing fragments -- four orders of magnitude below DustPy's default in
   mass;
-* porous: no bouncing barrier.  The equal-mass B1 band is crossed by
-  sweeping up small projectiles (S2/S3 of pP), and the bulk stops at the F1
-  threshold (1 m/s) at ~0.03 g (a ~ 3 mm): heavier than DustPy's default,
-  not lighter (docs/dustpy.md, "The worked example");
+* porous: a bouncing barrier too, but much later.  Porous aggregates stick
+  (S1, S2 of pp and pP) up to ~0.03 g (a ~ 3 mm), where equal-mass pairs
+  enter pp's B1 wedge just below the F1 threshold (1 m/s); the bulk then
+  bounces -- heavier than DustPy's fragmentation-limited default, not
+  lighter -- while a sweep-up tail (S2/S3 of pP) reaches the grid's end
+  (docs/dustpy.md, "The worked example");
 * mass is conserved to round-off (the box holds its dust; DustPy's own
   matrices are exact to its tolerance 1e-13).
 """
@@ -26,9 +28,15 @@ from optional import needs
 
 needs("dustpy")
 
+import json  # noqa: E402
+
+from click.testing import CliRunner  # noqa: E402
+from dustpy_box import box_mass, make_box  # noqa: E402
+
 import dustmap  # noqa: E402
 import dustmap.dustpy as dd  # noqa: E402
-from dustpy_box import box_mass, make_box  # noqa: E402
+from dustmap.cli import main  # noqa: E402
+from dustmap.maps.census import Census  # noqa: E402
 
 STOPS_YR = (10.0, 100.0, 300.0, 1000.0)
 
@@ -70,10 +78,10 @@ def rate_share(sim, labels):
     rate = np.asarray(sim.dust.kernel[1])[j, i] * n[j] * n[i]
     go = rate > 0
     fill = np.asarray(sim.dust.fill[1])
-    c = dustmap.classify(m[j][go], m[i][go], np.asarray(sim.dust.v.rel.tot[1])[j, i][go], fill[j][go], fill[i][go])
-    codes = [dustmap.LABELS.index(k) for k in labels]
-    w = np.isin(c.label, codes) * c.p_label + np.isin(c.alt_label, codes) * (1 - c.p_label)
-    return float((w * rate[go]).sum() / rate[go].sum())
+    census = Census()
+    census.add(dustmap.classify(m[j][go], m[i][go], np.asarray(sim.dust.v.rel.tot[1])[j, i][go], fill[j][go],
+                                fill[i][go]), rate[go])
+    return sum(census.shares()["outcomes"][k] for k in labels)
 
 
 def test_the_updaters_are_dustmaps(runs):
@@ -124,6 +132,34 @@ def test_compact_bouncing_barrier(runs):
 def test_porous_grows_past_the_default(runs):
     d, p = runs["default"], runs["porous"]
     assert 1e-2 < p["m50"][-1] < 0.1 and p["m50"][-1] > 30 * d["m50"][-1]
-    assert p["m50"][-2:] == [p["m50"][-1]] * 2  # the bulk is stalled at the F1 threshold
+    assert p["m50"][-2:] == [p["m50"][-1]] * 2  # the bulk is stalled, below the F1 threshold
     assert p["m99"][-1] < 1.0
     assert 1e-7 < p["top3"] < 1e-3  # the sweep-up tail reaches the grid's end (100 g) and piles up there
+    assert rate_share(p["sim"], ["B1"]) > 0.9  # the bulk bounces (pp's B1 wedge)
+
+
+@pytest.fixture(scope="module")
+def snapshots(runs, tmp_path_factory):
+    """The final state of each dustmap run, written by DustPy's own HDF5 writer."""
+    from dustpy import hdf5writer
+
+    out = {}
+    for name in ("compact", "porous"):
+        folder = tmp_path_factory.mktemp(name)
+        w = hdf5writer()
+        w.verbosity, w.dumping, w.datadir = 0, False, str(folder)
+        path = folder / "data0001.hdf5"
+        w.write(runs[name]["sim"], 1, True, filename=str(path))
+        out[name] = path
+    return out
+
+
+@pytest.mark.parametrize("name", ["compact", "porous"])
+def test_census_of_a_dustpy_snapshot(snapshots, name):
+    r = CliRunner().invoke(main, ["census", str(snapshots[name]), "--radius", "1", "--mass-weighted", "--format", "json"])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.output)
+    assert doc["input"]["cell"] == 1 and doc["input"]["t_yr"] == pytest.approx(1000.0)
+    assert doc["outcomes"]["B1"] > 0.99  # "at 1 AU more than 99 % of the mass-weighted collision rate is B1"
+    assert doc["growth"]["yellow"] > 0.99
+    assert doc["dustpy"]["bounce"] == pytest.approx(doc["outcomes"]["B1"], abs=1e-3)  # B1 is DustPy's bounce
