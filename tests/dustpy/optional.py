@@ -15,7 +15,8 @@ REASONS = {
 }
 
 
-def _no_socket(*args, **kwargs):
+def _no_connect(self, address):
+    self.close()  # closed: no ResourceWarning when it is collected
     raise OSError("no network in the tests")
 
 
@@ -26,16 +27,17 @@ def _import(module: str):
     default socket timeout to 0.5 s, connects an unclosed socket to 8.8.8.8:53
     (a ResourceWarning, an error under ``filterwarnings = error``, in whichever
     test the garbage collector happens to run) and sends a request.  Here the
-    socket cannot be created, the check gives up, and the timeout is restored.
+    connection is refused (the socket closed first), the check gives up, and
+    the timeout is restored.
     """
     if module != "dustpy" or "dustpy" in sys.modules:
         return importlib.import_module(module)
-    timeout, real = socket.getdefaulttimeout(), socket.socket
-    socket.socket = _no_socket
+    timeout, connect = socket.getdefaulttimeout(), socket.socket.connect
+    socket.socket.connect = _no_connect
     try:
         return importlib.import_module(module)
     finally:
-        socket.socket = real
+        socket.socket.connect = connect
         socket.setdefaulttimeout(timeout)
 
 
