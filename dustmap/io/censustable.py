@@ -46,7 +46,7 @@ def render_census(doc: dict, console) -> None:
     types = [(k, percent(x), TYPE_DESCRIPTIONS[k]) for k, x in by(doc["types"]) if x > 0]
     console.print(_table("per collision type (panel)", types, [("type", "left"), ("share", "right"), ("description", "left")]))
     growth = [(f"[{_GROWTH_STYLE[g]}]{g}[/]", percent(doc["growth"][g])) for g in GROWTH]
-    console.print(_table("per growth colour of the target", growth, [("growth", "left"), ("share", "right")]))
+    console.print(_table("per growth colour", growth, [("target", "left"), ("share", "right")]))
     if "dustpy" in doc:
         d = doc["dustpy"]
         line("DustPy's own channels in the snapshot: " + ", ".join(f"{k} {percent(d[k])}" for k in ("stick", "frag", "bounce")))

@@ -108,7 +108,7 @@ def open_collisions(source: str, radius_au: float | None = None, mass_weighted: 
     if radius_au is not None:
         raise BatchInputError(f"{source}: --radius is for DustPy snapshots (.hdf5), not for tables")
     reader = open_reader(source, chunk_rows, extra=("weight",))
-    what = "the weight column (1 per row where absent)"
+    what = "the weight column, or 1 per row without one"
     return CollisionInput(source, "table", reader, what + (" x projectile mass [g]" if mass_weighted else ""),
                           mass_weighted, None, r_m)
 
