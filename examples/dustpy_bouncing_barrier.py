@@ -151,10 +151,10 @@ def report(data: dict, runs: dict) -> None:
         a99 = quantile_size(d["a"][-1], d["sigma"][-1], 0.99)
         top = d["sigma"][-1][-3:].sum() / d["sigma"][-1].sum()
         s = census(d["last"])
-        if MODELS[model] is None:  # DustPy's own model: its own channels
-            shares = ", ".join(f"{k} {100 * s['dustpy'][k]:.3g} %" for k in ("stick", "frag", "bounce"))
-        else:
-            shares = ", ".join(f"{k} {100 * x:.3g} %" for k, x in sorted(s["outcomes"].items(), key=lambda kv: -kv[1])[:2])
+        top2 = ", ".join(f"{k} {100 * x:.3g} %" for k, x in sorted(s["outcomes"].items(), key=lambda kv: -kv[1])[:2])
+        if MODELS[model] is None:  # DustPy's own model: its own channels, and what dustmap would call them
+            top2 = f"DustPy stick {100 * s['dustpy']['stick']:.3g} %, frag {100 * s['dustpy']['frag']:.3g} % (dustmap: {top2})"
+        shares = top2
         run_ = runs[model]
         extra = "" if "calls" not in run_ else (f"; coupling {run_['coupling_seconds']:.1f} s in {run_['calls']} updates, "
                                                 f"pairs prepared {run_['preparations']}x")
