@@ -20,6 +20,13 @@ def _no_connect(self, address):
     raise OSError("no network in the tests")
 
 
+def _real(mod):
+    """``mod`` if it is an installed module, not a namespace package made of some folder of that name."""
+    if getattr(mod, "__file__", None) is None:
+        raise ImportError(f"{mod.__name__} is not installed (only a folder of that name is on sys.path)")
+    return mod
+
+
 def _import(module: str):
     """Import ``module``; DustPy without its version check.
 
@@ -31,11 +38,11 @@ def _import(module: str):
     the timeout is restored.
     """
     if module != "dustpy" or "dustpy" in sys.modules:
-        return importlib.import_module(module)
+        return _real(importlib.import_module(module))
     timeout, connect = socket.getdefaulttimeout(), socket.socket.connect
     socket.socket.connect = _no_connect
     try:
-        return importlib.import_module(module)
+        return _real(importlib.import_module(module))
     finally:
         socket.socket.connect = connect
         socket.setdefaulttimeout(timeout)
