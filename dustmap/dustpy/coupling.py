@@ -171,7 +171,7 @@ class Coupling:
         state["_pairs"] = state["_out"] = state["_fill"] = None
         return state
 
-    def __call__(self, fill, vrel, active=None):
+    def __call__(self, fill, vrel, active=None, *, first_cell: int = 0):
         """p_stick, p_frag of every pair of every cell, (Nr, Nm, Nm) each.
 
         Parameters
@@ -183,6 +183,8 @@ class Coupling:
         active : (Nr, Nm, Nm) bool array_like, optional
             Pairs that collide (DustPy: ``kernel > 0``); the others get 0, 0
             and their velocities are not looked at.  Default: all pairs.
+        first_cell : int
+            The index of the first cell given, for error messages (a simulation's interior starts at 1).
 
         Raises
         ------
@@ -194,7 +196,7 @@ class Coupling:
         """
         t0 = time.perf_counter()
         fill, v, act = self._inputs(fill, vrel, active)
-        go = self._check_velocities(v, act)
+        go = self._check_velocities(v, act, first_cell)
         self._check_domain(act)
         p_stick = np.where(act & (v == 0), 1.0, 0.0)
         p_frag = np.zeros(v.shape)
@@ -232,14 +234,14 @@ class Coupling:
             act = active[:, self._ju, self._iu]
         return fill, v, act
 
-    def _check_velocities(self, v, act) -> np.ndarray:
+    def _check_velocities(self, v, act, first_cell: int = 0) -> np.ndarray:
         """The active pairs with v > 0; a ValueError naming the first active pair with a bad velocity."""
         bad = act & ~(v >= 0)  # NaN, -inf, negative
         bad |= act & np.isinf(v)
         if bad.any():
             r, k = np.unravel_index(int(np.flatnonzero(bad)[0]), v.shape)
             raise ValueError(f"relative velocity {v[r, k]!r} cm/s of the colliding pair (j, i) = "
-                             f"({int(self._ju[k])}, {int(self._iu[k])}) in cell {int(r)} (of the cells given) "
+                             f"({int(self._ju[k])}, {int(self._iu[k])}) in cell {int(r) + first_cell} "
                              "must be finite and >= 0")
         return act & (v > 0)
 

@@ -123,7 +123,7 @@ class SimulationUpdater:
         p_stick = np.zeros((nr, nm, nm))
         p_frag = np.zeros((nr, nm, nm))
         if nr > 2:
-            p_stick[inner], p_frag[inner] = self.coupling(fill[inner], vrel, active)
+            p_stick[inner], p_frag[inner] = self.coupling(fill[inner], vrel, active, first_cell=1)
         return p_stick, p_frag
 
     def __call__(self, sim) -> None:

@@ -196,6 +196,13 @@ def test_simulation_boundary_cells_are_zero_and_interior_as_arrays():
     assert dd.erosion_pairs(sim)[0, 3] and not dd.erosion_pairs(sim)[0, 2]  # 2 bins/decade: a ratio of 10 is full
 
 
+def test_a_bad_velocity_names_the_simulation_cell():
+    sim = fake_sim()
+    sim.dust.v.rel.tot[2, 3, 8] = np.nan  # interior cell 2
+    with pytest.raises(ValueError, match=r"\(j, i\) = \(3, 8\) in cell 2 must be finite"):
+        probabilities(sim)
+
+
 def test_configure_and_install():
     sim = fake_sim(initialized=False)
     dd.configure(sim)
