@@ -39,6 +39,8 @@ No matplotlib here.
 from .anchors import polylabel
 from .breakpoints import SNAP
 from .curves import MAX_PIECES, SAMPLE_TOL, STRAIGHT_TOL
+from .document import SCHEMA as BOUNDARIES_SCHEMA
+from .document import boundaries_document
 from .frame import PanelFrame
 from .panel import exact_all, exact_panel
 from .raster import rasterize
@@ -71,6 +73,8 @@ __all__ = [
     "PanelFrame",
     "exact_panel",
     "exact_all",
+    "BOUNDARIES_SCHEMA",
+    "boundaries_document",
     "polylabel",
     "rasterize",
 ]

@@ -25,12 +25,13 @@ __all__ = ["PanelFrame", "Evaluation"]
 
 
 class Evaluation(NamedTuple):
-    """The rules' result at some points: label / alt codes, p(label), growth code, region key code."""
+    """The rules' result at some points: label / alt codes, p(label), growth codes of both, region key code."""
 
     label: np.ndarray
     alt: np.ndarray
     prob: np.ndarray
     growth: np.ndarray
+    alt_growth: np.ndarray
     code: np.ndarray
 
 
@@ -90,8 +91,10 @@ class PanelFrame:
         """The panel's rules and growth colours at broadcast (m_p [g], v [cm s^-1])."""
         v = np.asarray(v, dtype=float)
         lab, alt, prob = evaluate_panel(self.panel, self.inputs(m, v))
-        growth = label_growth(lab, self.ctype, np.broadcast_to(v, lab.shape), self.params)
-        return Evaluation(lab, alt, prob, growth, region_key(lab, alt, growth))
+        vb = np.broadcast_to(v, lab.shape)
+        growth = label_growth(lab, self.ctype, vb, self.params)
+        alt_growth = label_growth(alt, self.ctype, vb, self.params)  # -1 where there is no alternative
+        return Evaluation(lab, alt, prob, growth, alt_growth, region_key(lab, alt, growth))
 
     def keys_log(self, x, y) -> np.ndarray:
         """Region key codes at log10 v = x, log10 m = y."""

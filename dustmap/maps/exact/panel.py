@@ -30,8 +30,8 @@ __all__ = ["exact_panel", "exact_all"]
 def _region_keys(tz: Trapezoids) -> dict[int, RegionKey]:
     """code -> RegionKey from the (label, alt, growth) codes the rules returned."""
     out = {}
-    for code, (lab, alt, g) in tz.keys.items():
-        out[code] = RegionKey(code, LABELS[lab], LABELS[alt] if alt >= 0 else None, GROWTH[g])
+    for code, (lab, alt, g, ag) in tz.keys.items():
+        out[code] = RegionKey(code, LABELS[lab], LABELS[alt] if alt >= 0 else None, GROWTH[g], GROWTH[ag] if ag >= 0 else None)
     return out
 
 

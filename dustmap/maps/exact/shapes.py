@@ -52,12 +52,15 @@ class RegionKey:
         Alternative outcome of a striped region (``"B1"``), else ``None``.
     growth : str
         ``green``, ``yellow`` or ``red`` (Fig. 11 caption; D17).
+    alt_growth : str or None
+        Growth colour of the alternative (the colour of the stripes), else ``None``.
     """
 
     code: int
     label: str
     alt: str | None
     growth: str
+    alt_growth: str | None = None
 
     @property
     def text(self) -> str:

@@ -98,7 +98,7 @@ class Trapezoids:
     code : ndarray
         Region key code at the centre.
     keys : dict
-        code -> (label code, alt code, growth code).
+        code -> (label code, alt code, growth code, growth code of the alternative or -1).
     prob, sample_y : ndarray (5, n)
         p(label) and log10 m at the centre and the four inset points.
     """
@@ -150,11 +150,18 @@ def build_trapezoids(cv: CandidateCurves, bp: Breakpoints, vt: Vertices, check: 
     codes = ev.code.reshape(len(pts), n)
     if check and n:
         _check_uniform(cv, codes, tl, tr, xl0, xl1, xr0, xr1, y0, y1)
-    keys = {int(c): (int(lab), int(alt), int(g)) for c, lab, alt, g in zip(ev.code, ev.label, ev.alt, ev.growth)}
     return Trapezoids(
-        tk, tl, tr, xl0, xl1, xr0, xr1, y0, y1, codes[0], keys,
+        tk, tl, tr, xl0, xl1, xr0, xr1, y0, y1, codes[0], _keys(cv, ev),
         ev.prob.reshape(len(pts), n), np.concatenate(sy).reshape(len(pts), n),
     )
+
+
+def _keys(cv, ev) -> dict:
+    """code -> (label, alt, growth, alt growth) codes; the alternative's colour must be one per region."""
+    table = np.unique(np.column_stack([ev.code, ev.label, ev.alt, ev.growth, ev.alt_growth]).astype(np.int64), axis=0)
+    if np.unique(table[:, 0]).size != len(table):
+        raise GeometryError(f"{cv.frame.panel}: a region's alternative changes growth colour inside it (not drawable)")
+    return {int(row[0]): tuple(int(x) for x in row[1:]) for row in table}
 
 
 def _check_uniform(cv, codes, tl, tr, xl0, xl1, xr0, xr1, y0, y1) -> None:
