@@ -12,6 +12,9 @@ renamed.  Per collision::
      "input": {"m1": ..., "m2": ..., "v": ..., "phi1": ..., "phi2": ...},
      "projectile": {"body": 1, "mass": ..., "phi": ...},
      "target": {"body": 2, "mass": ..., "phi": ...},
+     "in_model_domain": true,
+     # single-collision records only (docs/maps.md Sect. 9):
+     "support": {"panel": "pC", "experiment": 18, "distance_dex": 0.0},
      "outcomes": [{"label": "S4", "probability": 1.0, "growth": "green",
                    "variant": null, "description": "...",
                    # outcome records only:
@@ -63,9 +66,21 @@ def _base_record(c, i: int) -> dict[str, Any]:
     }
 
 
-def classification_record(c, i: int = 0) -> dict[str, Any]:
-    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products)."""
+def _support(rec: dict[str, Any]) -> dict[str, Any]:
+    """Distance to the nearest Table 1 box of the collision's panel (:mod:`dustmap.maps.support`; loaded lazily)."""
+    from ..maps.support import support_record
+
+    return support_record(rec["type"], rec["projectile"]["mass"], rec["v"])
+
+
+def classification_record(c, i: int = 0, support: bool = True) -> dict[str, Any]:
+    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products).
+
+    ``support=False`` leaves out the ``"support"`` entry (the batch records).
+    """
     rec = _base_record(c, i)
+    if support:
+        rec["support"] = _support(rec)
     rec["outcomes"] = [_entry(o, c, i) for o in c.outcomes(i)]
     return rec
 
@@ -84,7 +99,7 @@ def _entry(o: dict, c, i: int) -> dict[str, Any]:
 def classification_records(c, start_row: int | None = None) -> Iterable[dict[str, Any]]:
     """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key."""
     for i in range(len(c)):
-        rec = classification_record(c, i)
+        rec = classification_record(c, i, support=False)
         if start_row is not None:
             rec = {"row": start_row + i, **rec}
         yield rec
@@ -126,6 +141,7 @@ def outcome_record(o, params, i: int = 0) -> dict[str, Any]:
     """JSON-able dict of collision ``i`` of a :class:`~dustmap.Outcome`, with products and equations."""
     c = o.classification
     rec = _base_record(c, i)
+    rec["support"] = _support(rec)
     primary_label = LABELS[int(c.label[i])]
     brk_target = bool(c.breakup_is_target[i])
     outs = []

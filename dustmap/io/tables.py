@@ -35,6 +35,8 @@ def _header(rec: dict, console) -> None:
             "[yellow]note: outside the model's domain (masses 1e-12..1e2 g, v 1e-4..1e4 cm/s): "
             "the result extrapolates the paper's laws[/]"
         )
+    if "support" in rec:
+        console.print(_support_text(rec["support"]))
     t = Table()
     t.add_column("body")
     t.add_column("role")
@@ -98,3 +100,15 @@ def _description(o: dict, rec: dict) -> str:
         return o["description"]
     return f"{o['description']}; the {o['breaks']} breaks in two (P_frag)"
 
+
+
+def _support_text(s: dict) -> str:
+    """The experiment-support line (docs/maps.md Sect. 9)."""
+    if s["experiment"] is None:
+        return f"support: no Table 1 experiment on panel {s['panel']} (not backed by experiment)"
+    if s["distance_dex"] == 0:
+        return f"support: inside the box of experiment {s['experiment']} (Table 1, panel {s['panel']})"
+    return (
+        f"support: {s['distance_dex']:.3g} dex from the nearest experiment box, experiment {s['experiment']} "
+        f"(Table 1, panel {s['panel']}; distance in the log10 v - log10 m_p plane)"
+    )

@@ -1,137 +1,59 @@
 """Drawing one regime-map panel (Fig. 11) onto a matplotlib Axes: fill, stripes, lines, labels, boxes.
 
-Nothing here computes physics: the grids, region boundaries, label anchors
-and clipped experiment outlines all come from :mod:`dustmap.maps`.  The
-function takes the Axes and returns the artists it made.
+Nothing here computes physics: the regions, boundaries, label anchors and
+clipped experiment outlines all come from :mod:`dustmap.maps`.  The function
+takes the Axes and returns the artists it made.
 
-What is drawn (docs/maps.md): the growth colour of every pixel (green /
+What is drawn (docs/maps.md): the growth colour of every region (green /
 yellow / red, Fig. 11 caption), stripes in the colour of the alternative
 outcome where a probability applies, black threshold lines where the regions
-meet, the outcome name at each region's most interior point, and the Table 1
-experiments as numbered boxes (dashed: microgravity, dotted: ground-based;
-Exp 18 as its polygon).  ``text=False`` draws the geometry only (no text,
-ticks or axis labels), which renders identically across matplotlib versions
-and is what the golden-image tests compare exactly.
+meet, the outcome name inside each region, and the Table 1 experiments as
+numbered boxes (dashed: microgravity, dotted: ground-based; Exp 18 as its
+polygon).  A panel is either the exact geometry
+(:class:`dustmap.maps.exact.PanelGeometry`: vector paths,
+:mod:`dustmap.plot.vector`) or a raster (:class:`dustmap.maps.PanelMap`: an
+image, :mod:`dustmap.plot.raster`).  ``text=False`` draws the geometry only
+(no text, ticks or axis labels), which renders identically across matplotlib
+versions and is what the golden-image tests compare exactly.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.collections import LineCollection
-from matplotlib.image import AxesImage
-from matplotlib.patches import PathPatch
-from matplotlib.path import Path
 from matplotlib.ticker import FixedLocator, LogFormatterMathtext, NullFormatter
 
 from ..maps.boxes import experiment_shapes
-from ..maps.geometry import panel_boundaries, region_labels
 from ..maps.grid import PanelMap
 from ..maps.settings import panel_description
-from ..model.outcomes import GROWTH
 from .experiments import experiment_artists
-from .style import (
-    AXIS_LABEL_SIZE,
-    GROWTH_COLOURS,
-    HALO,
-    HATCH,
-    LABEL_SIZE,
-    LINE_COLOUR,
-    LINE_WIDTH,
-    PALETTE,
-    TICK_SIZE,
-    XLABEL,
-    YLABEL,
-)
+from .style import AXIS_LABEL_SIZE, HALO, LABEL_SIZE, TICK_SIZE, XLABEL, YLABEL
 
-__all__ = ["draw_panel"]
+__all__ = ["draw_panel", "LABEL_MIN_AREA"]
+
+#: Regions (connected pieces) smaller than this fraction of the panel get no label.
+LABEL_MIN_AREA = 2e-3
 
 
-# --------------------------------------------------------------------------
-# pieces
-# --------------------------------------------------------------------------
-def _fill(ax, pm: PanelMap) -> AxesImage:
-    """The growth colours as an image spanning the axes.
+def _layers(ax, panel, text: bool) -> dict:
+    """fill, hatch, lines and label anchors of a PanelGeometry (vector) or a PanelMap (raster)."""
+    if isinstance(panel, PanelMap):
+        from . import raster as layers
 
-    The grid is uniform in log10 m and log10 v and spans exactly the axis
-    limits, so on log axes it is uniform in axes coordinates: the image is
-    placed with ``ax.transAxes`` (one image pixel per grid pixel, no
-    resampling of a log grid in data space).
-    """
-    rgb = PALETTE[pm.growth]
-    im = AxesImage(ax, interpolation="nearest", origin="lower", extent=(0.0, 1.0, 0.0, 1.0), transform=ax.transAxes)
-    im.set_data(rgb)
-    im.set_zorder(0)
-    ax.add_image(im)
-    return im
+        fill, hatch, lines = layers.raster_fill(ax, panel), layers.raster_hatch(ax, panel), layers.raster_lines(ax, panel)
+        regions = layers.raster_regions(panel, LABEL_MIN_AREA) if text else []
+    else:
+        from . import vector as layers
+
+        fill, hatch, lines = layers.vector_fill(ax, panel), layers.vector_hatch(ax, panel), layers.vector_lines(ax, panel)
+        regions = layers.vector_regions(panel, LABEL_MIN_AREA) if text else []
+    return {"fill": fill, "hatch": hatch, "lines": lines, "labels": _labels(ax, regions)}
 
 
-def _hatch(ax, pm: PanelMap) -> list[PathPatch]:
-    """Striped regions: one compound path per alternative colour, built from pixel-row runs."""
+def _labels(ax, regions) -> list:
     out = []
-    me, ve = pm.mass_edges, pm.velocity_edges
-    for code, name in enumerate(GROWTH):
-        mask = pm.hatched & (pm.alt_growth == code)
-        if not mask.any():
-            continue
-        verts = []
-        padded = np.zeros((mask.shape[0], mask.shape[1] + 2), dtype=np.int8)
-        padded[:, 1:-1] = mask
-        d = np.diff(padded, axis=1)
-        rows_s, cols_s = np.nonzero(d == 1)
-        _, cols_e = np.nonzero(d == -1)
-        # merge identical runs of consecutive rows into one rectangle
-        runs: dict[tuple[int, int], list[int]] = {}
-        order = []
-        for i, j0, j1 in zip(rows_s, cols_s, cols_e):
-            k = (int(j0), int(j1))
-            if k in runs and runs[k][1] == i:
-                runs[k][1] = i + 1
-            else:
-                if k in runs:
-                    order.append((k, tuple(runs[k])))
-                runs[k] = [int(i), int(i) + 1]
-        order.extend((k, tuple(v)) for k, v in runs.items())
-        for (j0, j1), (i0, i1) in order:
-            x0, x1, y0, y1 = ve[j0], ve[j1], me[i0], me[i1]
-            verts.extend([(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)])
-        codes = [Path.MOVETO, Path.LINETO, Path.LINETO, Path.LINETO, Path.CLOSEPOLY] * (len(verts) // 5)
-        patch = PathPatch(
-            Path(np.asarray(verts), codes),
-            facecolor="none",
-            edgecolor=GROWTH_COLOURS[name],
-            linewidth=0.0,
-            hatch=HATCH,
-            zorder=1,
-        )
-        ax.add_patch(patch)
-        out.append(patch)
-    return out
-
-
-def _lines(ax, pm: PanelMap) -> LineCollection:
-    """Threshold lines: where the regions meet (:func:`dustmap.maps.panel_boundaries`)."""
-    lines = panel_boundaries(pm).polylines
-    lc = LineCollection(lines, colors=LINE_COLOUR, linewidths=LINE_WIDTH, capstyle="round", joinstyle="round", zorder=3)
-    ax.add_collection(lc, autolim=False)
-    return lc
-
-
-def _labels(ax, pm: PanelMap, min_area: float = 2e-3) -> list:
-    out = []
-    for r in region_labels(pm, min_area=min_area):
-        t = ax.text(
-            r.x,
-            r.y,
-            r.text,
-            transform=ax.transAxes,
-            ha="center",
-            va="center",
-            fontsize=LABEL_SIZE,
-            fontweight="bold",
-            color="black",
-            zorder=6,
-            path_effects=HALO,
-        )
+    for r in regions:
+        t = ax.text(r.x, r.y, r.text, transform=ax.transAxes, ha="center", va="center", fontsize=LABEL_SIZE,
+                    fontweight="bold", color="black", zorder=6, path_effects=HALO)
         t.region = r
         out.append(t)
     return out
@@ -141,7 +63,7 @@ def _decades(lo: float, hi: float, step: int) -> list[float]:
     return [10.0**k for k in range(a, b + 1) if (k - a) % step == 0 or step == 1]
 
 
-def _axes_style(ax, pm: PanelMap, text: bool, xlabel: bool, ylabel: bool, xticklabels: bool, yticklabels: bool):
+def _axes_style(ax, pm, text: bool, xlabel: bool, ylabel: bool, xticklabels: bool, yticklabels: bool):
     v0, v1, m0, m1 = pm.extent
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -168,7 +90,7 @@ def _axes_style(ax, pm: PanelMap, text: bool, xlabel: bool, ylabel: bool, xtickl
         ax.set_ylabel(YLABEL, fontsize=AXIS_LABEL_SIZE, labelpad=2)
 
 
-def _resolve_experiments(pm: PanelMap, experiments):
+def _resolve_experiments(pm, experiments):
     """``None`` -> no boxes; ``"default"`` -> the packaged Table 1; else a list of Experiment."""
     if experiments is None:
         return []
@@ -184,7 +106,7 @@ def _resolve_experiments(pm: PanelMap, experiments):
 # --------------------------------------------------------------------------
 def draw_panel(
     ax,
-    panel_map: PanelMap,
+    panel_map,
     experiments="default",
     text: bool = True,
     *,
@@ -200,8 +122,9 @@ def draw_panel(
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    panel_map : PanelMap
-        From :func:`dustmap.maps.compute_panel`.
+    panel_map : PanelGeometry or PanelMap
+        The exact geometry (:func:`dustmap.maps.exact_panel`; drawn as vector
+        paths) or a raster (:func:`dustmap.maps.compute_panel`; drawn as an image).
     experiments : ``"default"``, None or list of Experiment
         Boxes to draw: the packaged Table 1 (default), none, or the given
         experiments (only those assigned to this panel are drawn).
@@ -218,7 +141,8 @@ def draw_panel(
     Returns
     -------
     dict
-        ``fill`` (AxesImage), ``hatch`` (list of PathPatch), ``lines``
+        ``fill`` (list of PathPatch, one per growth colour; an AxesImage for a
+        raster), ``hatch`` (list of PathPatch), ``lines``
         (LineCollection), ``labels`` (list of Text, each with a ``region``
         attribute), ``experiments`` ({id: [artists]}, outlines carry a
         ``shape`` attribute), ``title`` (Text or None), ``legend`` (Legend or
@@ -226,11 +150,7 @@ def draw_panel(
     """
     pm = panel_map
     _axes_style(ax, pm, text, xlabel, ylabel, xticklabels, yticklabels)
-    artists: dict = {}
-    artists["fill"] = _fill(ax, pm)
-    artists["hatch"] = _hatch(ax, pm)
-    artists["lines"] = _lines(ax, pm)
-    artists["labels"] = _labels(ax, pm) if text else []
+    artists: dict = _layers(ax, pm, text)
     artists["experiments"] = experiment_artists(ax, _resolve_experiments(pm, experiments), text)
     artists["title"] = None
     if text and title:

@@ -11,7 +11,8 @@ from exact_helpers import key_at, mismatch_distance
 
 from dustmap.maps import PANEL_ORDER, MapSettings, compute_panel
 from dustmap.maps.exact import MAX_PIECES, SAMPLE_TOL, GeometryError, exact_all, exact_panel, rasterize
-from dustmap.maps.exact.anchors import polylabel_search, signed_distance
+from dustmap.maps.exact.anchors import polylabel_search
+from dustmap.maps.planar import signed_distance
 from dustmap.maps.exact.curves import straight_pieces
 from dustmap.maps.exact.merge import ring_area
 from dustmap.model import physics as ph

@@ -13,39 +13,9 @@ import math
 
 import numpy as np
 
-__all__ = ["polylabel", "polylabel_search", "chebyshev_convex", "signed_distance"]
+from ..planar import RingEdges
 
-
-class _Edges:
-    """The edges of some rings, with what the signed distance needs per edge."""
-
-    def __init__(self, rings):
-        A = np.concatenate(rings)
-        B = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
-        self.ax, self.ay = A[:, 0], A[:, 1]
-        self.dx, self.dy = B[:, 0] - A[:, 0], B[:, 1] - A[:, 1]
-        L2 = self.dx * self.dx + self.dy * self.dy
-        self.inv = np.where(L2 > 0, 1.0 / np.where(L2 > 0, L2, 1.0), 0.0)
-        self.ylo = np.minimum(A[:, 1], B[:, 1])
-        self.yhi = np.maximum(A[:, 1], B[:, 1])
-        self.slope = np.where(self.dy != 0, self.dx / np.where(self.dy != 0, self.dy, 1.0), 0.0)
-
-    def signed_distance(self, px, py):
-        """Distance of points to the edges, positive inside (even-odd rule)."""
-        rx = px[:, None] - self.ax
-        ry = py[:, None] - self.ay
-        t = np.clip((rx * self.dx + ry * self.dy) * self.inv, 0.0, 1.0)
-        qx = rx - t * self.dx
-        qy = ry - t * self.dy
-        d = np.sqrt(np.min(qx * qx + qy * qy, axis=1))
-        span = (py[:, None] >= self.ylo) & (py[:, None] < self.yhi)
-        inside = (np.count_nonzero(span & (ry * self.slope > rx), axis=1) & 1).astype(bool)
-        return np.where(inside, d, -d)
-
-
-def signed_distance(rings, px, py) -> np.ndarray:
-    """Distance of points (px, py) to the border of a polygon given by its rings; positive inside."""
-    return _Edges([np.asarray(r, dtype=float) for r in rings]).signed_distance(np.asarray(px, float), np.asarray(py, float))
+__all__ = ["polylabel", "polylabel_search", "chebyshev_convex"]
 
 
 def _signed_area(P) -> float:
@@ -158,7 +128,7 @@ def polylabel_search(rings, precision: float = 1e-3, max_cells: int = 256):
         The point and its distance to the polygon's border.
     """
     P = [np.asarray(r, dtype=float) for r in rings]
-    edges = _Edges(P)
+    edges = RingEdges(P)
     (x0, y0), (x1, y1) = P[0].min(axis=0), P[0].max(axis=0)
     w, h = x1 - x0, y1 - y0
     if max(w, h) <= 0:
