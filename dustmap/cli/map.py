@@ -1,19 +1,24 @@
-"""`dustmap map`: draw the regime maps of Fig. 11 (one panel or all eight).
+"""`dustmap map`: draw the regime maps of Fig. 11 (one panel or all eight) or the types of Fig. 10.
 
 A thin shell: parse and check the options, compute the maps with
-:mod:`dustmap.maps`, draw them with :mod:`dustmap.plot`, write the file
-(:class:`dustmap.io.atomic.AtomicOutput`).
-matplotlib is imported only inside the command body, so ``dustmap classify``
-and the other commands never load it.
+:mod:`dustmap.maps` (the exact geometry, :func:`dustmap.maps.exact_panel`;
+the pixel raster with ``--raster``), draw them with :mod:`dustmap.plot`,
+write the file(s) (:class:`dustmap.io.atomic.AtomicOutput`).  matplotlib is
+imported only inside the command body, so ``dustmap classify`` and the other
+commands never load it.
 
 Every error is one line ``Error: ...`` with a non-zero exit status and no
-traceback, and nothing is written: the output suffix and folder are checked
-and a temporary file is created in the output folder *before* anything is
-computed or drawn; the figure is saved into that temporary file and moved
-onto the output name only when complete.
+traceback, and nothing is written: the output suffixes and folders are
+checked and temporary files are created in the output folders *before*
+anything is computed or drawn; the figure (and the ``--boundaries``
+document) are written into those temporary files and moved onto the output
+names only when both are complete.
 """
 
 from __future__ import annotations
+
+from contextlib import ExitStack
+from typing import NamedTuple
 
 import click
 
@@ -26,19 +31,28 @@ MIN_DPI = 20  # below ~10 dpi FreeType cannot size the fonts
 _DEFAULTS = MapSettings()
 
 
-def _default_output(panel: str | None) -> str:
-    return f"dustmap_map_{panel if panel else 'all'}.png"
+class Drawing(NamedTuple):
+    """What to draw besides the panel(s): the method and the extra layers."""
+
+    raster: bool = False
+    support: bool = False
+    types: bool = False
 
 
-def _check_output(path_text: str):
+def _default_output(panel: str | None, types: bool = False) -> str:
+    return f"dustmap_map_{'types' if types else panel if panel else 'all'}.png"
+
+
+def _check_output(path_text: str, formats: dict | None = None):
     """Check the output's suffix and folder before anything is computed; return (path, format)."""
     from pathlib import Path
 
+    formats = FORMATS if formats is None else formats
     out = Path(path_text)
-    fmt = FORMATS.get(out.suffix.lower())
+    fmt = formats.get(out.suffix.lower())
     if fmt is None:
         got = repr(out.suffix) if out.suffix else "(no suffix)"
-        raise click.ClickException(f"{out}: unsupported output format {got}; use .png, .pdf or .svg")
+        raise click.ClickException(f"{out}: unsupported output format {got}; use {', '.join(formats)}")
     if out.is_dir():
         raise click.ClickException(f"{out}: cannot write output (is a directory)")
     folder = out.parent
@@ -51,6 +65,7 @@ def _check_output(path_text: str):
 @params_options
 @click.option("--panel", "panel", metavar="NAME", default=None, help=f"Draw one panel: {', '.join(PANEL_ORDER)}.")
 @click.option("--all", "all_panels", is_flag=True, help="Draw the eight-panel figure (Fig. 11 layout).")
+@click.option("--types", "types", is_flag=True, help="Draw Fig. 10: the collision type of (phi_p, phi_t), similar- and different-sized.")
 @click.option(
     "-o",
     "--output",
@@ -64,7 +79,7 @@ def _check_output(path_text: str):
     type=int,
     default=_DEFAULTS.resolution,
     show_default=True,
-    help=f"Pixels along each axis (2 ... {MAX_RESOLUTION}).",
+    help=f"Pixels along each axis of --raster (2 ... {MAX_RESOLUTION}); the exact maps do not use it.",
 )
 @click.option(
     "--ratio-similar",
@@ -95,42 +110,69 @@ def _check_output(path_text: str):
     help="Filling factor of a compact body (phi_c <= phi <= 1).",
 )
 @click.option("--no-experiments", is_flag=True, help="Do not draw the Table 1 experiment boxes.")
-@click.option("--dpi", type=float, default=200.0, show_default=True, help=f"Dots per inch of the output ({MIN_DPI} ... {MAX_DPI}; PDF/SVG: of the embedded image).")
-def map_command(panel, all_panels, output, params_path, set_items, r_m, no_experiments, dpi, **held) -> None:
-    """Draw the regime maps of Fig. 11 (Güttler et al. 2010).
+@click.option("--support", is_flag=True, help="Add contours of the distance (dex) to the nearest Table 1 box of the panel.")
+@click.option("--raster", is_flag=True, help="Draw the pixel raster of --resolution instead of the exact geometry (the previous method).")
+@click.option(
+    "--boundaries",
+    "boundaries_path",
+    metavar="FILE.json",
+    default=None,
+    help="With --panel: also write the exact regions and boundaries as JSON (schema dustmap-boundaries/1, docs/maps.md).",
+)
+@click.option("--dpi", type=float, default=200.0, show_default=True, help=f"Dots per inch of the output ({MIN_DPI} ... {MAX_DPI}; of the PNG, or of the --raster image in a PDF/SVG).")
+def map_command(panel, all_panels, types, output, params_path, set_items, r_m, no_experiments, support, raster,
+                boundaries_path, dpi, **held) -> None:
+    """Draw the regime maps of Fig. 11 (Güttler et al. 2010), or Fig. 10 with --types.
 
     Projectile mass (1e-12..1e2 g) against collision velocity (1e-4..1e4
     cm/s), coloured by growth of the target (green: gains mass, yellow:
     neutral, red: loses mass), with outcome labels, threshold lines, striped
-    probabilistic regions and the Table 1 experiments.  The held-fixed
-    assumptions (target mass ratio, porous/compact filling factors) are
-    documented in docs/maps.md.
+    probabilistic regions and the Table 1 experiments.  The regions are the
+    exact geometry, drawn as vector paths.  The held-fixed assumptions
+    (target mass ratio, porous/compact filling factors) are documented in
+    docs/maps.md.
 
     \b
     Examples:
-      dustmap map --panel pC -o pC.pdf
-      dustmap map --all --resolution 600
+      dustmap map --panel pC -o pC.pdf --boundaries pC.json
+      dustmap map --all --support
+      dustmap map --types -o fig10.pdf
     """
-    _check_options(panel, all_panels, held["resolution"], dpi)
+    drawing = Drawing(raster=raster, support=support, types=types)
+    _check_options(panel, all_panels, held["resolution"], dpi, drawing, no_experiments, boundaries_path)
     params = resolve_params(params_path, set_items)
     settings = _settings(params, r_m, **held)
-    experiments = None if no_experiments else _experiments()
-    out, fmt = _check_output(output or _default_output(panel))
+    experiments = None if no_experiments or types else _experiments()
+    out, fmt = _check_output(output or _default_output(panel, types))
+    json_out = _check_boundaries(boundaries_path, out)
     from ..io.atomic import AtomicOutput
 
     try:
-        with AtomicOutput(out, open_file=False) as target:  # created before anything is computed
-            _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi)
+        with ExitStack() as stack:  # both temporaries are created before anything is computed
+            target = stack.enter_context(AtomicOutput(out, open_file=False))
+            doc = stack.enter_context(AtomicOutput(json_out)) if json_out is not None else None
+            _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi, drawing)
+            if doc is not None:
+                _write_boundaries(doc.file, panel, params, settings)
     except OSError as exc:
-        raise click.ClickException(f"{out}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
+        where = getattr(exc, "filename", None) or out
+        raise click.ClickException(f"{where}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
     except MemoryError:
         raise click.ClickException(f"not enough memory for --resolution {held['resolution']}") from None
-    click.echo(f"wrote {out}")
+    click.echo(f"wrote {out}" + (f" and {json_out}" if json_out is not None else ""))
 
 
-def _check_options(panel, all_panels, resolution: int, dpi: float) -> None:
-    if (panel is None) == (not all_panels):
-        raise OneLineUsageError("give exactly one of --panel NAME or --all")
+def _check_options(panel, all_panels, resolution: int, dpi: float, drawing: Drawing = Drawing(),
+                   no_experiments: bool = False, boundaries_path=None) -> None:
+    if sum((panel is not None, bool(all_panels), drawing.types)) != 1:
+        raise OneLineUsageError("give exactly one of --panel NAME, --all or --types")
+    if drawing.types:
+        given = [name for name, on in (("--raster", drawing.raster), ("--support", drawing.support),
+                                       ("--no-experiments", no_experiments), ("--boundaries", boundaries_path)) if on]
+        if given:
+            raise OneLineUsageError(f"{given[0]} is for the regime maps, not --types")
+    if boundaries_path is not None and panel is None:
+        raise OneLineUsageError("--boundaries needs --panel NAME (one panel per document)")
     if panel is not None and panel not in PANEL_ORDER:
         raise OneLineUsageError(f"unknown panel '{panel}' (choose from {', '.join(PANEL_ORDER)})")
     if resolution < 2:
@@ -171,14 +213,46 @@ def _option_names(msg: str) -> str:
     return msg
 
 
-def _draw_and_save(panel, params, settings, experiments, path: str, fmt: str, dpi: float) -> None:
-    from .. import plot as plotting
-    from ..maps.grid import compute_all, compute_panel
+def _check_boundaries(path_text, figure):
+    """The --boundaries output: a .json file in an existing folder, not the figure itself."""
+    if path_text is None:
+        return None
+    import os
 
-    if panel is not None:
+    out, _ = _check_output(path_text, {".json": "json"})
+    if os.path.realpath(out) == os.path.realpath(figure):
+        raise click.ClickException(f"{out}: --boundaries must not be the figure's output file")
+    return out
+
+
+def _write_boundaries(file, panel, params, settings) -> None:
+    from ..maps.exact import boundaries_document, exact_panel
+    from ..maps.exact.document import dumps
+
+    file.write(dumps(boundaries_document(exact_panel(panel, params, settings))))
+
+
+def _maps(panel, params, settings, raster: bool):
+    """One panel or all eight: exact geometries, or rasters with --raster."""
+    if raster:
+        from ..maps.grid import compute_all, compute_panel
+
+        return compute_panel(panel, params, settings) if panel is not None else compute_all(params, settings)
+    from ..maps.exact import exact_all, exact_panel
+
+    return exact_panel(panel, params, settings) if panel is not None else exact_all(params, settings)
+
+
+def _draw_and_save(panel, params, settings, experiments, path: str, fmt: str, dpi: float, drawing: Drawing = Drawing()) -> None:
+    from .. import plot as plotting
+
+    if drawing.types:
+        fig = plotting.types_figure(dpi=dpi)
+        plotting.draw_types(fig, params, settings)
+    elif panel is not None:
         fig = plotting.panel_figure(dpi=dpi)
-        plotting.draw_single(fig, compute_panel(panel, params, settings), experiments)
+        plotting.draw_single(fig, _maps(panel, params, settings, drawing.raster), experiments, support=drawing.support)
     else:
         fig = plotting.composite_figure(dpi=dpi)
-        plotting.draw_all(fig, compute_all(params, settings), experiments)
+        plotting.draw_all(fig, _maps(None, params, settings, drawing.raster), experiments, support=drawing.support)
     fig.savefig(path, format=fmt, dpi=dpi, metadata=plotting.save_metadata(fmt))

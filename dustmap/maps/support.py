@@ -164,7 +164,7 @@ def support(ctype, mp, v, experiments: Sequence | None = None) -> Support:
     x, y, c = np.log10(v).ravel(), np.log10(mp).ravel(), codes.ravel()
     exp = np.zeros(c.size, dtype=np.int64)
     dist = np.full(c.size, np.inf)
-    for code in np.unique(c):
+    for code in sorted(set(c.tolist())):  # (a set, not np.unique: no lazy numpy import on a one-collision call)
         sel = np.flatnonzero(c == code)
         exp[sel], dist[sel] = _panel_support(TYPES[int(code)], x[sel], y[sel], experiments)
     return Support(exp.reshape(codes.shape), dist.reshape(codes.shape))

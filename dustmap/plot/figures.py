@@ -17,7 +17,6 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..maps.grid import PanelMap
 from ..maps.settings import PANEL_GRID, PANEL_ORDER
 from .panel import draw_panel
 from .style import (
@@ -32,6 +31,8 @@ from .style import (
     LINE_WIDTH,
     PANEL_AXES_RECT,
     PANEL_SIZE,
+    SUPPORT_COLOUR,
+    SUPPORT_WIDTH,
     TICK_SIZE,
 )
 
@@ -56,7 +57,7 @@ def composite_figure(dpi: float = DPI) -> Figure:
     return Figure(figsize=COMPOSITE_SIZE, dpi=dpi)
 
 
-def _key_handles():
+def _key_handles(support: bool = False):
     h = [
         Patch(facecolor=GROWTH_COLOURS["green"], edgecolor=LINE_COLOUR, linewidth=0.5, label="growth: target gains mass"),
         Patch(facecolor=GROWTH_COLOURS["yellow"], edgecolor=LINE_COLOUR, linewidth=0.5, label="neutral: target mass conserved"),
@@ -67,14 +68,17 @@ def _key_handles():
         Line2D([], [], color=BOX_COLOUR, linewidth=BOX_WIDTH, linestyle=BOX_DASHES["dashed"], label="experiment (microgravity)"),
         Line2D([], [], color=BOX_COLOUR, linewidth=BOX_WIDTH, linestyle=BOX_DASHES["dotted"], label="experiment (ground-based)"),
     ]
+    if support:
+        h.append(Line2D([], [], color=SUPPORT_COLOUR, linewidth=SUPPORT_WIDTH, linestyle="solid",
+                        label="distance to the nearest experiment [dex]"))
     return h
 
 
-def draw_key(target, **kwargs):
-    """Legend of growth colours, stripes, threshold lines and box styles on an Axes or Figure."""
+def draw_key(target, support: bool = False, **kwargs):
+    """Legend of growth colours, stripes, threshold lines and box styles (and the support contours) on an Axes or Figure."""
     opts = dict(fontsize=TICK_SIZE, frameon=False, handlelength=2.2, handleheight=1.1, columnspacing=1.5, borderaxespad=0.0)
     opts.update(kwargs)
-    return target.legend(handles=_key_handles(), **opts)
+    return target.legend(handles=_key_handles(support), **opts)
 
 
 def _grid_rects(left=0.105, right=0.985, bottom=0.095, top=0.945, wspace=0.05, hspace=0.034):
@@ -89,8 +93,12 @@ def _grid_rects(left=0.105, right=0.985, bottom=0.095, top=0.945, wspace=0.05, h
     return rects
 
 
-def draw_all(fig: Figure, maps: Mapping[str, PanelMap], experiments="default", text: bool = True) -> dict:
+def draw_all(fig: Figure, maps: Mapping, experiments="default", text: bool = True, support: bool = False) -> dict:
     """The eight-panel Fig. 11 on ``fig`` (use :func:`composite_figure`).
+
+    ``maps`` holds the eight panels as exact geometries
+    (:func:`dustmap.maps.exact_all`, drawn as vector paths) or rasters
+    (:func:`dustmap.maps.compute_all`); ``support`` adds the distance contours.
 
     Layout as the paper: similar-sized types in the left column,
     different-sized in the right, each row pairing a type with its
@@ -114,7 +122,7 @@ def draw_all(fig: Figure, maps: Mapping[str, PanelMap], experiments="default", t
         ax = fig.add_axes(rects[k])
         arts = draw_panel(
             ax, maps[name], experiments, text, title=False,
-            xlabel=(r == 3), ylabel=(c == 0), xticklabels=(r == 3), yticklabels=(c == 0),
+            xlabel=(r == 3), ylabel=(c == 0), xticklabels=(r == 3), yticklabels=(c == 0), support=support,
         )
         if text:
             arts["title"] = ax.text(
@@ -136,12 +144,12 @@ def draw_all(fig: Figure, maps: Mapping[str, PanelMap], experiments="default", t
                 fig.text(x0 + w / 2, y0 + h + 0.006, rf"{kind} ($m_\mathrm{{t}} = {ratio}{sep}m_\mathrm{{p}}$)",
                          ha="center", va="bottom", fontsize=9)
             )
-        out["legend"] = draw_key(fig, loc="lower center", bbox_to_anchor=(0.545, 0.004), ncol=3)
+        out["legend"] = draw_key(fig, support=support, loc="lower center", bbox_to_anchor=(0.545, 0.004), ncol=3)
         out["settings"] = fig.text(0.545, 0.988, settings_text(pm_s), ha="center", va="top", fontsize=7.5, color="0.25")
     return out
 
 
-def settings_text(pm: PanelMap) -> str:
+def settings_text(pm) -> str:
     """The assumptions a map holds fixed, for its caption (docs/model.md D2, D5)."""
     p = pm.params
     return (
@@ -160,10 +168,10 @@ def _ratio_text(ratio: float) -> str:
     return f"{ratio:g}"
 
 
-def draw_single(fig: Figure, panel_map: PanelMap, experiments="default", text: bool = True) -> dict:
-    """One panel with title, axis labels and the key on ``fig`` (use :func:`panel_figure`)."""
+def draw_single(fig: Figure, panel_map, experiments="default", text: bool = True, support: bool = False) -> dict:
+    """One panel (a PanelGeometry or a PanelMap) with title, axis labels and the key on ``fig`` (use :func:`panel_figure`)."""
     ax = fig.add_axes(PANEL_AXES_RECT)
-    arts = draw_panel(ax, panel_map, experiments, text, legend=text)
+    arts = draw_panel(ax, panel_map, experiments, text, legend=text, support=support)
     arts["axes"] = ax
     if text:
         ratio = _ratio_text(panel_map.ratio)

@@ -116,6 +116,7 @@ def draw_panel(
     xticklabels: bool = True,
     yticklabels: bool = True,
     legend: bool = False,
+    support: bool = False,
 ) -> dict:
     """Draw one panel of Fig. 11 onto ``ax`` (its scales and limits are set here).
 
@@ -137,6 +138,9 @@ def draw_panel(
         Axis labels and tick labels (for shared-axes layouts).
     legend : bool
         Add the colour / hatch / box key below the axes.
+    support : bool
+        Add contours of the distance to the nearest experiment box
+        (:func:`dustmap.plot.support.draw_support`; docs/maps.md Sect. 9).
 
     Returns
     -------
@@ -145,13 +149,18 @@ def draw_panel(
         raster), ``hatch`` (list of PathPatch), ``lines``
         (LineCollection), ``labels`` (list of Text, each with a ``region``
         attribute), ``experiments`` ({id: [artists]}, outlines carry a
-        ``shape`` attribute), ``title`` (Text or None), ``legend`` (Legend or
-        None).
+        ``shape`` attribute), ``support`` (ContourSet or None), ``title``
+        (Text or None), ``legend`` (Legend or None).
     """
     pm = panel_map
     _axes_style(ax, pm, text, xlabel, ylabel, xticklabels, yticklabels)
     artists: dict = _layers(ax, pm, text)
     artists["experiments"] = experiment_artists(ax, _resolve_experiments(pm, experiments), text)
+    artists["support"] = None
+    if support:
+        from .support import draw_support
+
+        artists["support"] = draw_support(ax, pm, None if isinstance(experiments, str) or experiments is None else experiments, text)
     artists["title"] = None
     if text and title:
         if title is True:
@@ -160,5 +169,6 @@ def draw_panel(
         artists["title"] = ax.set_title(title, fontsize=AXIS_LABEL_SIZE, pad=3)
     from .figures import draw_key  # the key belongs to the figure layouts
 
-    artists["legend"] = draw_key(ax, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2) if (text and legend) else None
+    key = dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, support=support)
+    artists["legend"] = draw_key(ax, **key) if (text and legend) else None
     return artists

@@ -31,6 +31,10 @@ __all__ = [
     "XLABEL",
     "YLABEL",
     "HALO",
+    "SUPPORT_COLOUR",
+    "SUPPORT_WIDTH",
+    "SUPPORT_LEVELS",
+    "TYPE_COLOURS",
 ]
 
 #: Fill colour per growth class (Fig. 11 caption: green growth, yellow
@@ -46,6 +50,12 @@ LINE_WIDTH = 0.7
 BOX_COLOUR = "#1b2a6b"
 BOX_WIDTH = 0.9
 BOX_DASHES = {"dashed": (0, (4.0, 2.0)), "dotted": (0, (1.0, 1.5))}
+#: Contours of the distance to the nearest experiment box (``--support``), in dex.
+SUPPORT_COLOUR = "#6a3d9a"
+SUPPORT_WIDTH = 0.55
+SUPPORT_LEVELS = (0.5, 1.0, 2.0, 4.0)
+#: Fig. 10 (``--types``): one fill per porosity combination (projectile, target).
+TYPE_COLOURS = {"pp": "#cfe3f4", "pc": "#f6dcc4", "cp": "#e2d4ef", "cc": "#d9d9d9"}
 
 #: Single-panel figure (inches), its axes rectangle (figure fractions) and
 #: the composite figure size; all drawn at :data:`DPI` by default.
