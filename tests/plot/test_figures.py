@@ -1,12 +1,12 @@
-"""Drawing the regime maps (dustmap.plotting): golden images and the artists.
+"""Drawing the regime maps (dustmap.plot): golden images and the artists.
 
 Golden images live in tests/baseline/ and are compared by pytest-mpl (the
 repository's pytest addopts pass ``--mpl --mpl-baseline-path=tests/baseline``).
 
-* ``test_geometry_*``: a text-free rendering (no text, ticks or labels; one
-  image pixel per map pixel) of every panel, compared exactly (tolerance 0).
-  It contains only fills, hatching, lines and outlines, which render the same
-  across matplotlib versions.
+* ``test_geometry_*``: a text-free rendering (no text, ticks or labels) of
+  the exact geometry of every panel on a 200 x 200 pixel figure, compared
+  exactly (tolerance 0).  It contains only filled paths, hatching, lines and
+  outlines.
 * ``test_composite_figure`` / ``test_single_panel_figure``: the full figures
   with text, compared exactly only under the pinned matplotlib version
   (pyproject ``[test]`` extra: matplotlib==3.11.2), skipped otherwise, since
@@ -29,11 +29,12 @@ import matplotlib
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.text import Text
 
-from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, compute_panel, experiment_shapes
+from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, compute_panel, exact_all, exact_panel, experiment_shapes
 from dustmap.model.params import load_params
 from dustmap.plot import (
     BOX_DASHES,
@@ -54,7 +55,7 @@ pinned_only = pytest.mark.skipif(
     reason=f"full-figure goldens are exact only under matplotlib {PINNED_MPL}",
 )
 
-GEOMETRY_RES = 200  # one map pixel per image pixel: Figure 2 x 2 in at 100 dpi
+GEOMETRY_RES = 200  # the raster test: one map pixel per image pixel, Figure 2 x 2 in at 100 dpi
 
 
 def _case_safe(panel: str) -> str:
@@ -64,6 +65,12 @@ def _case_safe(panel: str) -> str:
 
 @pytest.fixture(scope="module")
 def maps():
+    """The exact geometry of the eight panels (what the figures draw)."""
+    return exact_all(P)
+
+
+@pytest.fixture(scope="module")
+def rasters():
     return compute_all(P, MapSettings(resolution=300))
 
 
@@ -73,7 +80,7 @@ def maps():
 @pytest.mark.parametrize("panel", PANEL_ORDER, ids=[_case_safe(p) for p in PANEL_ORDER])
 @pytest.mark.mpl_image_compare(tolerance=0, style="default")
 def test_geometry(panel):
-    pm = compute_panel(panel, P, MapSettings(resolution=GEOMETRY_RES))
+    pm = exact_panel(panel, P)
     fig = Figure(figsize=(2.0, 2.0), dpi=100)
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     draw_panel(ax, pm, text=False)
@@ -105,12 +112,8 @@ def _panel_axes(pm, **kw):
     return fig, ax, draw_panel(ax, pm, **kw)
 
 
-@pytest.mark.parametrize("panel", PANEL_ORDER)
-def test_draw_panel_artists(maps, panel):
-    pm = maps[panel]
-    fig, ax, arts = _panel_axes(pm)
-    assert set(arts) >= {"fill", "hatch", "lines", "labels", "experiments", "title", "legend"}
-    # axes: velocity horizontal, mass vertical, log-log, the paper's ranges
+def _axes_checks(ax):
+    """Velocity horizontal, mass vertical, log-log, the paper's ranges and labels."""
     assert ax.get_xscale() == ax.get_yscale() == "log"
     assert ax.get_xlim() == pytest.approx((1e-4, 1e4))
     assert ax.get_ylim() == pytest.approx((1e-12, 1e2))
@@ -118,26 +121,55 @@ def test_draw_panel_artists(maps, panel):
     assert "mass" in ax.get_ylabel() and "[g]" in ax.get_ylabel()
     assert list(ax.get_xticks()) == [10.0**k for k in range(-4, 5, 2)]
     assert list(ax.get_yticks()) == [10.0**k for k in range(-12, 3, 2)]
-    # fill: one image pixel per map pixel, growth colours
-    rgb = arts["fill"].get_array()
-    assert rgb.shape == pm.shape + (3,)
-    colours = {tuple(c) for c in rgb.reshape(-1, 3).tolist()}
-    assert colours <= {tuple(int(h[i : i + 2], 16) for i in (1, 3, 5)) for h in GROWTH_COLOURS.values()}
-    # one label per region, covering every outcome
+
+
+def _label_and_box_checks(arts, panel, outcomes):
     texts = [t.get_text() for t in arts["labels"]]
-    named = {s for t in texts for s in t.split("/")}
-    assert named == pm.outcomes()
-    # hatching exactly where a probability applies
-    assert bool(arts["hatch"]) == bool(pm.hatched.any())
-    for patch in arts["hatch"]:
-        assert patch.get_hatch()
-    assert len(arts["lines"].get_segments()) > 0
-    # every experiment of the panel is drawn, numbered
+    assert {s for t in texts for s in t.split("/")} == outcomes  # one label per region, every outcome
     ids = sorted(arts["experiments"])
     assert ids == sorted({s.exp_id for s in experiment_shapes(panel)})
     for e_id, group in arts["experiments"].items():
-        numbers = [a for a in group if isinstance(a, Text) and a.get_text() == str(e_id)]
-        assert numbers, e_id
+        assert [a for a in group if isinstance(a, Text) and a.get_text() == str(e_id)], e_id
+
+
+@pytest.mark.parametrize("panel", PANEL_ORDER)
+def test_draw_panel_artists(maps, panel):
+    g = maps[panel]
+    fig, ax, arts = _panel_axes(g)
+    assert set(arts) >= {"fill", "hatch", "lines", "labels", "experiments", "support", "title", "legend"}
+    _axes_checks(ax)
+    # fill: one filled path per growth colour, covering exactly that colour's polygons
+    assert [p.get_facecolor()[:3] for p in arts["fill"]] == [
+        to_rgb(GROWTH_COLOURS[c]) for c in ("green", "yellow", "red") if c in {r.growth for r in g.regions}
+    ]
+    assert len(ax.images) == 0  # nothing rasterized
+    _label_and_box_checks(arts, panel, g.outcomes())
+    # hatching exactly where a probability applies, in the colour of the alternative
+    assert len(arts["hatch"]) == len({r.key.alt_growth for r in g.regions if r.alt})
+    for patch in arts["hatch"]:
+        assert patch.get_hatch() and patch.get_facecolor()[3] == 0
+    # the lines are the exact boundaries
+    assert len(arts["lines"].get_segments()) == len(g.boundaries)
+    for seg, b in zip(arts["lines"].get_segments(), g.boundaries):
+        assert np.allclose(seg[: len(b.points)], b.points, rtol=1e-15)
+    for t in arts["labels"]:  # each label sits inside its region
+        r = t.region
+        code = g.locate(r.v, r.m)
+        assert code == g.region(r.text, r.growth).key.code
+
+
+@pytest.mark.parametrize("panel", ["pP", "pC", "cc"])
+def test_draw_panel_artists_raster(rasters, panel):
+    pm = rasters[panel]
+    fig, ax, arts = _panel_axes(pm)
+    _axes_checks(ax)
+    rgb = arts["fill"].get_array()  # one image pixel per map pixel, growth colours
+    assert rgb.shape == pm.shape + (3,)
+    colours = {tuple(c) for c in rgb.reshape(-1, 3).tolist()}
+    assert colours <= {tuple(int(h[i : i + 2], 16) for i in (1, 3, 5)) for h in GROWTH_COLOURS.values()}
+    _label_and_box_checks(arts, panel, pm.outcomes())
+    assert bool(arts["hatch"]) == bool(pm.hatched.any())
+    assert len(arts["lines"].get_segments()) > 0
 
 
 def test_boxes_are_drawn_at_their_ranges(maps):
@@ -227,7 +259,7 @@ def test_saving_formats(maps, tmp_path):
 def test_plotting_does_not_import_pyplot():
     code = (
         "import sys, dustmap.plot as p, dustmap.maps as m; "
-        "f = p.panel_figure(dpi=30); p.draw_single(f, m.compute_panel('pp', settings=m.MapSettings(resolution=40))); "
+        "f = p.panel_figure(dpi=30); p.draw_single(f, m.exact_panel('pp'), support=True); "
         "import io; f.savefig(io.BytesIO(), format='png'); "
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
     )
@@ -262,3 +294,97 @@ def test_geometry_rendering_is_one_pixel_per_map_pixel():
         grown = g
     assert grown.sum() > 0.5 * grown.size
     assert np.array_equal(img[grown], expect[grown])
+
+
+# --------------------------------------------------------------------------
+# vector output, exact rendering, support contours, Fig. 10
+# --------------------------------------------------------------------------
+def test_pdf_and_svg_contain_no_raster_image(maps, rasters, tmp_path):
+    import re
+
+    for name, panel in (("exact", maps["pC"]), ("raster", rasters["pC"])):
+        fig = panel_figure(dpi=50)
+        draw_single(fig, panel, support=True)
+        fig.savefig(tmp_path / f"{name}.pdf")
+        fig.savefig(tmp_path / f"{name}.svg")
+    images = {name: len(re.findall(rb"/Subtype\s*/Image", (tmp_path / f"{name}.pdf").read_bytes())) for name in ("exact", "raster")}
+    assert images == {"exact": 0, "raster": 1}
+    assert "<image" not in (tmp_path / "exact.svg").read_text() and "<image" in (tmp_path / "raster.svg").read_text()
+
+
+@pytest.mark.parametrize("panel", ["pp", "pC", "pc"])
+def test_exact_rendering_has_the_region_colours(maps, panel):
+    """Rendered at 400 x 400 pixels, every pixel more than 2 px from a boundary has its region's growth colour."""
+    from exact_helpers import boundary_segments_px, distance_to_segments
+
+    g = maps[panel]
+    n = 400
+    fig = Figure(figsize=(4.0, 4.0), dpi=100)
+    draw_panel(fig.add_axes((0.0, 0.0, 1.0, 1.0)), g, text=False, experiments=None)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    img = np.asarray(canvas.buffer_rgba())[::-1, :, :3].astype(int)  # row 0 = lowest mass
+    x0, x1, y0, y1 = g.log_extent
+    c = (np.arange(n) + 0.5) / n
+    v, m = 10.0 ** (x0 + c * (x1 - x0)), 10.0 ** (y0 + c * (y1 - y0))
+    codes = g.locate(v[None, :], m[:, None])
+    jj, ii = np.meshgrid(np.arange(n) + 0.5, np.arange(n) + 0.5)
+    far = distance_to_segments(jj.ravel(), ii.ravel(), boundary_segments_px(g, n)).reshape(n, n) > 2.0
+    checked = 0
+    for r in g.regions:
+        sel = far & (codes == r.key.code)
+        if r.alt is None and sel.any():
+            want = np.array([int(GROWTH_COLOURS[r.growth][i : i + 2], 16) for i in (1, 3, 5)])
+            assert np.abs(img[sel] - want).max() <= 1, r.text
+            checked += int(sel.sum())
+    assert checked > 0.5 * n * n
+
+
+def test_support_contours(maps):
+    from dustmap.maps.support import support
+    from dustmap.plot.style import SUPPORT_LEVELS
+
+    _, ax, arts = _panel_axes(maps["pC"], support=True)
+    cs = arts["support"]
+    assert list(cs.levels) == list(SUPPORT_LEVELS)
+    assert {t.get_text() for t in cs.labelTexts} <= {f"{x:g} dex" for x in SUPPORT_LEVELS}
+    # a vertex of the 1 dex contour (axes fractions) lies 1 dex from the nearest box
+    path = cs.get_paths()[list(cs.levels).index(1.0)]
+    fx, fy = path.vertices[len(path.vertices) // 2]
+    d = support("pC", 10.0 ** (-12 + 14 * fy), 10.0 ** (-4 + 8 * fx)).distance_dex
+    assert float(d) == pytest.approx(1.0, abs=0.02)
+    _, _, arts = _panel_axes(maps["cc"], support=True)  # no box on cc: no contours
+    assert arts["support"] is None
+    _, _, arts = _panel_axes(maps["pP"], support=False)
+    assert arts["support"] is None
+
+
+def test_draw_all_takes_rasters_too(rasters):
+    fig = Figure(figsize=COMPOSITE_SIZE, dpi=30)
+    out = draw_all(fig, rasters, support=True)
+    assert len(fig.axes) == 8 and len(out["pC"]["axes"].images) == 1
+    assert out["cc"]["support"] is None and out["pC"]["support"] is not None
+
+
+@pytest.mark.parametrize("r_m,phi_c", [(None, None), (100.0, 0.6)])
+def test_types_figure(r_m, phi_c):
+    """Fig. 10: the quadrants split at phi_c carry the types collision_type gives; r_m in the titles."""
+    from dustmap.plot import draw_types, types_figure
+
+    p = P if phi_c is None else P.replace(phi_c=phi_c)
+    s = MapSettings(r_m=r_m, ratio_different=1e6)
+    fig = types_figure(dpi=40)
+    out = draw_types(fig, p, s)
+    assert fig.get_layout_engine() is None
+    for key, names in (("similar", {"pp", "pc", "cp", "cc"}), ("different", {"pP", "pC", "cP", "cC"})):
+        quads = out[key]["quadrants"]
+        assert {q.type_name for q in quads} == names
+        for q in quads:
+            x, y = q.get_x() + q.get_width() / 2, q.get_y() + q.get_height() / 2
+            assert (x >= p.phi_c) == (q.type_name[0] == "c") and (y >= p.phi_c) == (q.type_name[1] in "cC")
+        assert [ln.get_xdata()[0] for ln in out[key]["phi_c"][:1]] == [p.phi_c]
+        assert {t.type_name for t in out[key]["labels"]} == names
+    assert all(f"{r_m or P.r_m:g}" in t.get_text() for t in out["titles"])
+    fig = types_figure(dpi=40)
+    bare = draw_types(fig, p, s, text=False)
+    assert bare["titles"] == [] and bare["similar"]["labels"] == [] and bare["note"] is None
