@@ -14,7 +14,7 @@ renamed.  Per collision::
      "target": {"body": 2, "mass": ..., "phi": ...},
      "in_model_domain": true,
      # single-collision records only (docs/maps.md Sect. 9):
-     "support": {"panel": "pC", "experiment": 18, "distance_dex": 0.0},
+     "support": {"panel": "pC", "experiment": 17, "distance_dex": 0.0},
      "outcomes": [{"label": "S4", "probability": 1.0, "growth": "green",
                    "variant": null, "description": "...",
                    # outcome records only:
@@ -36,6 +36,7 @@ from ..model.outcomes import DESCRIPTIONS, LABELS, equations
 __all__ = [
     "classification_record",
     "classification_records",
+    "outcome_entries",
     "outcome_record",
     "products_list",
 ]
@@ -48,13 +49,23 @@ def _f(x) -> float:
     return float(x)
 
 
-def _base_record(c, i: int) -> dict[str, Any]:
-    """Everything of collision ``i`` of a (1-D) Classification except the outcomes."""
+def _base_record(c, i: int, echo: bool = True) -> dict[str, Any]:
+    """Everything of collision ``i`` of a (1-D) Classification except the outcomes.
+
+    ``echo=False`` leaves out the collision itself (``v``, ``input``,
+    ``projectile``, ``target``; ``--no-echo``).
+    """
     first = bool(c.first_is_projectile[i])
     mp, mt = _f(c.mp[i]), _f(c.mt[i])
     phip, phit = _f(c.phip[i]), _f(c.phit[i])
     v = _f(c.v[i])
     m1, m2, phi1, phi2 = (mp, mt, phip, phit) if first else (mt, mp, phit, phip)
+    if not echo:
+        return {
+            "type": TYPES[int(c.ctype[i])],
+            "first_is_projectile": first,
+            "in_model_domain": bool(in_model_domain(mp, mt, v)),
+        }
     return {
         "type": TYPES[int(c.ctype[i])],
         "v": v,
@@ -66,23 +77,46 @@ def _base_record(c, i: int) -> dict[str, Any]:
     }
 
 
-def _support(rec: dict[str, Any]) -> dict[str, Any]:
-    """Distance to the nearest Table 1 box of the collision's panel (:mod:`dustmap.maps.support`; loaded lazily)."""
+def _with(meta: dict | None, row: int | None, rec: dict[str, Any]) -> dict[str, Any]:
+    """The record with the output's meta keys (schema, dustmap, params) and the row number first."""
+    head = dict(meta) if meta else {}
+    if row is not None:
+        head["row"] = row
+    return {**head, **rec} if head else rec
+
+
+def outcome_entries(c, i: int) -> list[dict[str, Any]]:
+    """The ``outcomes`` list of collision ``i``: :meth:`~dustmap.Classification.outcomes` with descriptions."""
+    return [_entry(o, c, i) for o in c.outcomes(i)]
+
+
+def _support(c, i: int) -> dict[str, Any]:
+    """Distance to the nearest Table 1 box of the collision's panel (:mod:`dustmap.maps.support`, loaded lazily)."""
     from ..maps.support import support_record
 
-    return support_record(rec["type"], rec["projectile"]["mass"], rec["v"])
+    return support_record(TYPES[int(c.ctype[i])], _f(c.mp[i]), _f(c.v[i]))
 
 
-def classification_record(c, i: int = 0, support: bool = True) -> dict[str, Any]:
+def _add_support(rec: dict[str, Any], c, i: int, support: bool | None, row: int | None) -> None:
+    """The ``"support"`` entry: by default in a single-collision record (no row), not in batch records."""
+    if support or (support is None and row is None):
+        rec["support"] = _support(c, i)
+
+
+def classification_record(
+    c, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True, support: bool | None = None
+) -> dict[str, Any]:
     """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products).
 
-    ``support=False`` leaves out the ``"support"`` entry (the batch records).
+    ``meta`` (:func:`dustmap.io.meta.meta`) and ``row`` lead the record when given.
+    ``support`` adds the distance to the nearest experiment box
+    (:func:`dustmap.maps.support.support`); default: only when ``row`` is None
+    (a single collision; batch outputs get it as columns).
     """
-    rec = _base_record(c, i)
-    if support:
-        rec["support"] = _support(rec)
-    rec["outcomes"] = [_entry(o, c, i) for o in c.outcomes(i)]
-    return rec
+    rec = _base_record(c, i, echo)
+    _add_support(rec, c, i, support, row)
+    rec["outcomes"] = outcome_entries(c, i)
+    return _with(meta, row, rec)
 
 
 def _entry(o: dict, c, i: int) -> dict[str, Any]:
@@ -96,13 +130,10 @@ def _entry(o: dict, c, i: int) -> dict[str, Any]:
     return e
 
 
-def classification_records(c, start_row: int | None = None) -> Iterable[dict[str, Any]]:
+def classification_records(c, start_row: int | None = None, meta: dict | None = None, echo: bool = True) -> Iterable[dict[str, Any]]:
     """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key."""
     for i in range(len(c)):
-        rec = classification_record(c, i, support=False)
-        if start_row is not None:
-            rec = {"row": start_row + i, **rec}
-        yield rec
+        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo)
 
 
 def products_list(prod, i: int, label: str, variant: str | None, breakup_is_target: bool) -> list[dict[str, Any]]:
@@ -137,11 +168,16 @@ def products_list(prod, i: int, label: str, variant: str | None, breakup_is_targ
     return out
 
 
-def outcome_record(o, params, i: int = 0) -> dict[str, Any]:
-    """JSON-able dict of collision ``i`` of a :class:`~dustmap.Outcome`, with products and equations."""
+def outcome_record(
+    o, params, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True, support: bool | None = None
+) -> dict[str, Any]:
+    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Outcome`, with products and equations.
+
+    ``support`` as :func:`classification_record`.
+    """
     c = o.classification
-    rec = _base_record(c, i)
-    rec["support"] = _support(rec)
+    rec = _base_record(c, i, echo)
+    _add_support(rec, c, i, support, row)
     primary_label = LABELS[int(c.label[i])]
     brk_target = bool(c.breakup_is_target[i])
     outs = []
@@ -164,4 +200,4 @@ def outcome_record(o, params, i: int = 0) -> dict[str, Any]:
             }
         )
     rec["outcomes"] = outs
-    return rec
+    return _with(meta, row, rec)

@@ -31,7 +31,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load
+from ..io.yamlfile import parse_number, read_yaml_file, safe_yaml_load, short, yaml_error_text
 from .parameters import PARAM_SPECS, PARAMETERS, POS, ParamSpec
 
 __all__ = [
@@ -89,16 +89,64 @@ def _as_dict(self) -> dict[str, Any]:
     return {k: getattr(self, k) for k in PARAM_SPECS}
 
 
+def _with_origin(params, name: str, overrides: Mapping[str, Any]):
+    """``params`` with its recorded origin: the set's name (or file) and the overrides on top of it."""
+    import dataclasses
+
+    return dataclasses.replace(params, name=name, overrides=tuple(sorted(overrides.items())))
+
+
 def _replace(self, **overrides: Any):
-    """Return a validated copy with ``overrides`` applied."""
-    return _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    """Return a validated copy with ``overrides`` applied (recorded in :meth:`identity`)."""
+    new = _build({**self.as_dict(), **_check_keys(overrides, self.source)}, self.source)
+    return _with_origin(new, self.name, {**dict(self.overrides), **{k: getattr(new, k) for k in overrides}})
+
+
+def _digest(self) -> str:
+    """``"sha256:<hex>"`` of the effective values: two sets with equal values have equal digests.
+
+    Canonical JSON of :meth:`as_dict` (sorted keys, floats as their shortest
+    round-trip repr, tuples as lists); independent of the file, its comments,
+    units or the order of keys.
+    """
+    import hashlib
+    import json
+
+    text = json.dumps({k: list(v) if isinstance(v, tuple) else v for k, v in self.as_dict().items()}, sort_keys=True, allow_nan=False)
+    return "sha256:" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _identity(self) -> dict[str, Any]:
+    """What an output records about the set: ``{"name", "overrides", "digest"}`` (JSON-able).
+
+    ``name`` is the shipped set's name or the file's path as given;
+    ``overrides`` the values changed on top of it (``--set``, ``--rm``,
+    :meth:`replace`); ``digest`` identifies the effective values.
+    """
+    return {
+        "name": self.name,
+        "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in self.overrides},
+        "digest": self.digest(),
+    }
 
 
 Params = make_dataclass(
     "Params",
-    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS] + [("source", str, field(default="<defaults>", compare=False))],
+    [(s.name, _PY_TYPE[s.kind]) for s in PARAMETERS]
+    + [
+        ("source", str, field(default="<defaults>", compare=False)),
+        ("name", str, field(default="<defaults>", compare=False)),
+        ("overrides", tuple, field(default=(), compare=False)),
+    ],
     frozen=True,
-    namespace={"kappa": property(_kappa), "as_dict": _as_dict, "replace": _replace, "__doc__": _params_doc()},
+    namespace={
+        "kappa": property(_kappa),
+        "as_dict": _as_dict,
+        "replace": _replace,
+        "digest": _digest,
+        "identity": _identity,
+        "__doc__": _params_doc(),
+    },
 )
 Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pickling looks the class up here
 
@@ -109,18 +157,22 @@ Params.__module__ = __name__  # make_dataclass(module=...) needs Python 3.12; pi
 def _check_keys(mapping: Mapping[str, Any], where: str) -> dict[str, Any]:
     unknown = sorted(set(mapping) - set(PARAM_SPECS))
     if unknown:
-        raise ParameterError(f"{where}: unknown parameter key '{unknown[0]}'")
+        raise ParameterError(f"{where}: unknown parameter key {short(unknown[0])}")
     return dict(mapping)
 
 
 def _coerce_float(key: str, value: Any, where: str) -> float:
+    """A number (int, float, or decimal text: :func:`dustmap.io.yamlfile.parse_number`), finite."""
     if isinstance(value, str):
         value = parse_number(value) if parse_number(value) is not None else value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {value!r}")
-    value = float(value)
+        raise ParameterError(f"{where}: parameter '{key}' must be a number, got {short(value)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer too large for a float
+        value = math.inf
     if not math.isfinite(value):
-        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be finite, got {short(value)}")
     return value
 
 
@@ -151,7 +203,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
         return v
     if spec.kind == "floats":
         if not isinstance(value, (list, tuple)):
-            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {value!r}")
+            raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {short(value)}")
         vals = tuple(_coerce_float(key, x, where) for x in value)
         if len(vals) < 3:
             raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
@@ -159,7 +211,7 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
             _check_bounds(key, x, spec.bounds, where)
         return vals
     if not isinstance(value, str) or value not in spec.choices:
-        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {value!r}")
+        raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {short(value)}")
     return value
 
 
@@ -185,7 +237,7 @@ def _check_units(raw: Mapping[str, Any], where: str) -> None:
             unit = PARAM_SPECS[key].unit
             if str(entry["unit"]).strip() != unit:
                 raise ParameterError(
-                    f"{where}: parameter '{key}' is given in {entry['unit']!r} but dustmap expects "
+                    f"{where}: parameter '{key}' is given in {short(entry['unit'])} but dustmap expects "
                     f"{unit!r} (CGS; convert the value)"
                 )
 
@@ -239,24 +291,24 @@ def _read_parameters(path: Path) -> dict[str, Any]:
     if extra:
         raise ParameterError(f"{where}: unknown top-level key '{extra[0]}'")
     if "schema" in doc and doc["schema"] != SCHEMA:
-        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {doc['schema']!r}")
+        raise ParameterError(f"{where}: schema must be '{SCHEMA}', got {short(doc['schema'])}")
     pars = doc.get("parameters")
     if not isinstance(pars, dict):
         raise ParameterError(f"{where}: 'parameters' must be a mapping")
     return pars
 
 
-def _load_file(path: Path):
+def _load_file(path: Path, name: str | None = None):
     raw = _read_parameters(path)
     _check_keys(raw, str(path))
     _check_units(raw, str(path))
-    return _build(raw, str(path))
+    return _with_origin(_build(raw, str(path)), str(path) if name is None else name, {})
 
 
 @functools.lru_cache(maxsize=None)
 def _load_named(name: str):
     """A shipped set, read and validated once per process (Params is immutable)."""
-    return _load_file(params_path(name))
+    return _load_file(params_path(name), name)
 
 
 def _is_set_name(source: str | Path) -> bool:
@@ -270,8 +322,8 @@ def _parse_override_value(key: str, value: Any) -> Any:
 
         try:
             parsed = safe_yaml_load(value)
-        except yaml.YAMLError:
-            raise ParameterError(f"--set: cannot parse value for '{key}': {value!r}") from None
+        except yaml.YAMLError as exc:
+            raise ParameterError(f"--set: cannot parse value for '{key}': {short(value)}{yaml_error_text(exc)}") from None
         if parsed is None:
             raise ParameterError(f"--set: empty value for '{key}'")
         return parsed
@@ -297,6 +349,7 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
     -------
     Params
         Shipped sets are read once per process and shared (Params is immutable).
+        ``params.identity()`` says where the values came from and their digest.
 
     Raises
     ------
@@ -315,7 +368,8 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
         ov = {k: _parse_override_value(k, v) for k, v in ov.items()}
         for k in ov:  # validate overrides with their own origin in the message
             _validate_one(k, ov[k], "--set")
-        params = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        new = _build({**params.as_dict(), **ov}, f"{params.source} (+ overrides)")
+        params = _with_origin(new, params.name, {k: getattr(new, k) for k in ov})
     return params
 
 
@@ -324,10 +378,10 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
-            raise ParameterError(f"--set: expected KEY=VALUE, got {item!r}")
+            raise ParameterError(f"--set: expected KEY=VALUE, got {short(item)}")
         k, v = item.split("=", 1)
         k = k.strip()
         if k not in PARAM_SPECS:
-            raise ParameterError(f"--set: unknown parameter key '{k}'")
+            raise ParameterError(f"--set: unknown parameter key {short(k)}")
         out[k] = v.strip()
     return out
