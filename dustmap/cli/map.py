@@ -144,7 +144,7 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
     settings = _settings(params, r_m, **held)
     experiments = None if no_experiments or types else _experiments()
     out, fmt = _check_output(output or _default_output(panel, types))
-    json_out = _check_boundaries(boundaries_path, out)
+    json_out = _check_boundaries(boundaries_path)
     from ..io.atomic import AtomicOutput
 
     try:
@@ -213,16 +213,9 @@ def _option_names(msg: str) -> str:
     return msg
 
 
-def _check_boundaries(path_text, figure):
-    """The --boundaries output: a .json file in an existing folder, not the figure itself."""
-    if path_text is None:
-        return None
-    import os
-
-    out, _ = _check_output(path_text, {".json": "json"})
-    if os.path.realpath(out) == os.path.realpath(figure):
-        raise click.ClickException(f"{out}: --boundaries must not be the figure's output file")
-    return out
+def _check_boundaries(path_text):
+    """The --boundaries output: a .json file in an existing folder (so never the figure itself)."""
+    return None if path_text is None else _check_output(path_text, {".json": "json"})[0]
 
 
 def _write_boundaries(file, panel, params, settings) -> None:

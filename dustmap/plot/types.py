@@ -3,11 +3,11 @@
 ``dustmap map --types``.  Two panels of projectile against target filling
 factor: left for m_p <= m_t <= r_m m_p (similar-sized), right for
 m_t > r_m m_p (different-sized), Sect. 4 and ``fig:categorization``.  The
-quadrants are split at phi_c of the parameter set; each is labelled with the
-type :func:`dustmap.model.collision_types.collision_type` gives at its centre
-(with the maps' mass ratios), so the figure follows ``--params``, ``--set``
-and ``--rm``.  The filling factors the maps hold fixed (D2) are marked.
-Drawn onto a Figure passed in; the artists are returned.
+regions come from :func:`dustmap.maps.types.type_regions` (split at phi_c of
+the parameter set, named by the library's ``collision_type``), so the
+figure follows ``--params``, ``--set`` and ``--rm``; the filling factors the
+maps hold fixed (D2) are marked.  Drawn onto a Figure passed in; the
+artists are returned.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
-from ..maps.settings import MapSettings, validate_settings
-from ..model.collision_types import TYPES, collision_type, type_description
+from ..maps.settings import MapSettings
+from ..maps.types import TypeMap, type_regions
 from .style import AXIS_LABEL_SIZE, BOX_COLOUR, DPI, HALO, LINE_COLOUR, TICK_SIZE, TYPE_COLOURS
 
 __all__ = ["TYPES_SIZE", "types_figure", "draw_types"]
@@ -32,43 +32,35 @@ def types_figure(dpi: float = DPI) -> Figure:
     return Figure(figsize=TYPES_SIZE, dpi=dpi)
 
 
-def _quadrants(phi_c: float):
-    """(x0, x1, y0, y1) of the four porosity quadrants of (phi_p, phi_t) in [0, 1]^2."""
-    cuts = ((0.0, phi_c), (phi_c, 1.0))
-    return [(x0, x1, y0, y1) for (x0, x1) in cuts for (y0, y1) in cuts if x1 > x0 and y1 > y0]
-
-
-def _panel(ax, p, r_m: float, ratio: float, settings: MapSettings, text: bool) -> dict:
-    """One panel: the four quadrants at mass ratio ``ratio``, phi_c lines, the maps' filling factors."""
+def _panel(ax, tm: TypeMap, regions, text: bool) -> dict:
+    """One panel: the four type rectangles, the phi_c lines, the maps' filling factors."""
     arts: dict = {"quadrants": [], "labels": [], "phi_c": [], "maps": None}
-    for x0, x1, y0, y1 in _quadrants(p.phi_c):
-        name = TYPES[int(collision_type(1.0, ratio, 0.5 * (x0 + x1), 0.5 * (y0 + y1), p, r_m))]
-        rect = Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=TYPE_COLOURS[name.lower()], edgecolor="none", zorder=0)
-        rect.type_name = name
+    for r in regions:
+        (x0, x1), (y0, y1) = r.phi_p, r.phi_t
+        rect = Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=TYPE_COLOURS[r.name.lower()], edgecolor="none", zorder=0)
+        rect.type_name = r.name
         ax.add_patch(rect)
         arts["quadrants"].append(rect)
         if text:
-            words = type_description(name, size=False).replace(", ", ",\n")
-            t = ax.text(0.5 * (x0 + x1), y0 + 0.75 * (y1 - y0), rf"$\mathbf{{{name}}}$" + "\n" + words, ha="center",
-                        va="center", fontsize=TICK_SIZE, zorder=3, path_effects=HALO)
-            t.type_name = name
+            t = ax.text(0.5 * (x0 + x1), y0 + 0.75 * (y1 - y0), rf"$\mathbf{{{r.name}}}$" + "\n" + r.description.replace(", ", ",\n"),
+                        ha="center", va="center", fontsize=TICK_SIZE, zorder=3, path_effects=HALO)
+            t.type_name = r.name
             arts["labels"].append(t)
-    arts["phi_c"] = [ax.axvline(p.phi_c, color=LINE_COLOUR, lw=0.9, ls="--", zorder=2),
-                     ax.axhline(p.phi_c, color=LINE_COLOUR, lw=0.9, ls="--", zorder=2)]
-    phis = np.array([settings.phi_porous, settings.phi_compact])
-    fx, fy = np.meshgrid(phis, phis)
+    arts["phi_c"] = [ax.axvline(tm.phi_c, color=LINE_COLOUR, lw=0.9, ls="--", zorder=2),
+                     ax.axhline(tm.phi_c, color=LINE_COLOUR, lw=0.9, ls="--", zorder=2)]
+    fx, fy = np.meshgrid([tm.phi_porous, tm.phi_compact], [tm.phi_porous, tm.phi_compact])
     arts["maps"] = ax.scatter(fx.ravel(), fy.ravel(), s=14, color=BOX_COLOUR, marker="o", zorder=4)
     ax.set_xlim(0.0, 1.0)
     ax.set_ylim(0.0, 1.0)
     ax.set_autoscale_on(False)
-    if text:
-        ax.set_xlabel(r"projectile filling factor $\phi_\mathrm{p}$", fontsize=AXIS_LABEL_SIZE)
-        ax.set_ylabel(r"target filling factor $\phi_\mathrm{t}$", fontsize=AXIS_LABEL_SIZE)
-        ax.tick_params(labelsize=TICK_SIZE, direction="in", top=True, right=True)
-        ax.text(p.phi_c, 1.01, rf"$\phi_\mathrm{{c}} = {p.phi_c:g}$", ha="center", va="bottom", fontsize=TICK_SIZE,
-                transform=ax.get_xaxis_transform())
-    else:
+    if not text:
         ax.set_axis_off()
+        return arts
+    ax.set_xlabel(r"projectile filling factor $\phi_\mathrm{p}$", fontsize=AXIS_LABEL_SIZE)
+    ax.set_ylabel(r"target filling factor $\phi_\mathrm{t}$", fontsize=AXIS_LABEL_SIZE)
+    ax.tick_params(labelsize=TICK_SIZE, direction="in", top=True, right=True)
+    ax.text(tm.phi_c, 1.01, rf"$\phi_\mathrm{{c}} = {tm.phi_c:g}$", ha="center", va="bottom", fontsize=TICK_SIZE,
+            transform=ax.get_xaxis_transform())
     return arts
 
 
@@ -91,18 +83,20 @@ def draw_types(fig: Figure, params, settings: MapSettings | None = None, text: b
     dict
         ``"similar"`` and ``"different"``: per panel ``axes``, ``quadrants``
         (Rectangles with a ``type_name``), ``labels``, ``phi_c`` (the two
-        lines), ``maps`` (the marked filling factors); ``"titles"``, ``"note"``.
+        lines), ``maps`` (the marked filling factors); ``"titles"``,
+        ``"note"`` and ``"types"`` (the :class:`~dustmap.maps.types.TypeMap` drawn).
     """
     s = MapSettings() if settings is None else settings
-    r_m = validate_settings(s, params)
-    out: dict = {"titles": [], "note": None}
+    tm = type_regions(params, s)
+    r_m = tm.r_m
+    out: dict = {"titles": [], "note": None, "types": tm}
     heads = {
         "similar": rf"similar-sized: $m_\mathrm{{p}} \leq m_\mathrm{{t}} \leq r_\mathrm{{m}}\,m_\mathrm{{p}}$ ($r_\mathrm{{m}} = {r_m:g}$)",
         "different": rf"different-sized: $m_\mathrm{{t}} > r_\mathrm{{m}}\,m_\mathrm{{p}}$ ($r_\mathrm{{m}} = {r_m:g}$)",
     }
-    for rect, key, ratio in zip(_RECTS, ("similar", "different"), (s.ratio_similar, s.ratio_different)):
+    for rect, key in zip(_RECTS, ("similar", "different")):
         ax = fig.add_axes(rect)
-        out[key] = {"axes": ax, **_panel(ax, params, r_m, float(ratio), s, text)}
+        out[key] = {"axes": ax, **_panel(ax, tm, getattr(tm, key), text)}
         if text:
             out["titles"].append(ax.set_title(heads[key], fontsize=AXIS_LABEL_SIZE, pad=14))
     if text:
