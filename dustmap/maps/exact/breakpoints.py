@@ -141,7 +141,7 @@ def _polish(cv: CandidateCurves, ci, cj, yc, lo, hi, flo, fhi):
 def _crossings(cv: CandidateCurves, bps, a, b, act) -> list:
     """Pairwise crossings of the curves strictly inside a slab (and inside the axes), polished."""
     x0, x1 = cv.frame.lx
-    iu = np.triu_indices(cv.n, 1)
+    iu = cv.pairs
     with np.errstate(invalid="ignore"):
         d0 = a[iu[0]] - a[iu[1]]
         d1 = b[iu[0]] - b[iu[1]]

@@ -179,6 +179,7 @@ class CandidateCurves:
             self.thresholds.append((len(self.names) - 1, attr))
         self.prio = np.array(self._prio)
         self.n = len(self.names)
+        self.pairs = np.triu_indices(self.n, 1)
         self.lo = np.full(self.n, -np.inf)
         self.hi = np.full(self.n, np.inf)
         for i, x1, y1, x2, y2 in self.edges:
@@ -224,7 +225,11 @@ class CandidateCurves:
         """log10 v of the named thresholds at log10 m = y."""
         y = np.asarray(y, dtype=float)
         c = self.frame.inputs(10.0**y, 1.0)
-        return {a: np.log10(np.broadcast_to(np.asarray(getattr(c, a), dtype=float), y.shape)) for a in attrs}
+        out = {}
+        for a in attrs:
+            val = np.asarray(getattr(c, a), dtype=float)
+            out[a] = np.log10(val if val.shape == y.shape else np.broadcast_to(val, y.shape))
+        return out
 
     def threshold_func(self, attr: str):
         """The function y -> log10 v of one threshold."""

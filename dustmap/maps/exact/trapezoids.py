@@ -158,10 +158,12 @@ def build_trapezoids(cv: CandidateCurves, bp: Breakpoints, vt: Vertices, check: 
 
 def _keys(cv, ev) -> dict:
     """code -> (label, alt, growth, alt growth) codes; the alternative's colour must be one per region."""
-    table = np.unique(np.column_stack([ev.code, ev.label, ev.alt, ev.growth, ev.alt_growth]).astype(np.int64), axis=0)
-    if np.unique(table[:, 0]).size != len(table):
+    codes, first = np.unique(ev.code, return_index=True)
+    if np.unique(ev.code.astype(np.int64) * 8 + ev.alt_growth).size != codes.size:
         raise GeometryError(f"{cv.frame.panel}: a region's alternative changes growth colour inside it (not drawable)")
-    return {int(row[0]): tuple(int(x) for x in row[1:]) for row in table}
+    rows = zip(codes.tolist(), ev.label[first].tolist(), ev.alt[first].tolist(), ev.growth[first].tolist(),
+               ev.alt_growth[first].tolist())
+    return {c: (lab, alt, g, ag) for c, lab, alt, g, ag in rows}
 
 
 def _check_uniform(cv, codes, tl, tr, xl0, xl1, xr0, xr1, y0, y1) -> None:
