@@ -1,11 +1,13 @@
 """Speed against accuracy of the regime-map computation, and throughput against batch size.
 
-Two ways of computing a panel of Fig. 11 are compared with a reference:
+Three ways of computing a panel of Fig. 11 are compared with a reference:
 
 * **raster** -- :func:`dustmap.maps.compute_panel`, one evaluation per pixel,
   at increasing resolution;
 * **refine** -- :func:`dustmap.maps.refine_panel`, a coarse raster refined
-  (quadtree) only where neighbouring pixels differ, at increasing depth.
+  (quadtree) only where neighbouring pixels differ, at increasing depth;
+* **exact** -- :func:`dustmap.maps.exact.exact_panel`, the regions as
+  polygons (one point per method; :mod:`benchmarks.bench_exact`).
 
 **Reference.**  The boundaries are located *along lines*, to machine
 precision: ``ref_rows`` mass rows are scanned in velocity at ``ref_scan + 1``
@@ -51,7 +53,7 @@ from dustmap.maps import PANEL_ORDER, MapSettings, compute_panel, refine_panel
 
 from benchmarks.reference import BISECT_STEPS, Reference, Scan, reference
 
-__all__ = ["compare", "study"]
+__all__ = ["compare", "study", "mismatch_length", "mismatch_intervals", "pair_code", "median_time"]
 
 
 # --------------------------------------------------------------------------
@@ -67,7 +69,6 @@ def _method_lines(mkey: np.ndarray):
 def _line_area(ref: Scan, mkey: np.ndarray) -> float:
     """Mean over the reference lines of the length where ``mkey`` differs from them."""
     n_m = mkey.shape[0]
-    L = ref.n
     mi = np.minimum((ref.line_pos * n_m).astype(np.int64), n_m - 1)  # method line of each ref line
     ii, px, _, pright = _method_lines(mkey)
     cnt = np.bincount(mi, minlength=n_m)
@@ -76,11 +77,33 @@ def _line_area(ref: Scan, mkey: np.ndarray) -> float:
     tot = int(rep.sum())
     offs = np.arange(tot) - np.repeat(np.cumsum(rep) - rep, rep)
     m_line = np.repeat(first[ii], rep) + offs
+    return mismatch_length(ref, m_line, np.repeat(px, rep), np.repeat(pright, rep), mkey[mi, 0])
+
+
+def mismatch_length(ref: Scan, m_line, m_pos, m_right, m_start) -> float:
+    """Mean over the reference lines of the length where a method's step function differs from them.
+
+    The method is given on the reference lines themselves: breakpoints
+    (line, position, key to the right) and the key at position 0 of every line.
+    """
+    line, x0, x1, _, _ = mismatch_intervals(ref, m_line, m_pos, m_right, m_start)
+    return float(np.sum(x1 - x0) / ref.n)
+
+
+def mismatch_intervals(ref: Scan, m_line, m_pos, m_right, m_start):
+    """The intervals where a method's step function differs from the reference lines.
+
+    Returns
+    -------
+    line, start, stop, ref_key, method_key : ndarray
+        One entry per maximal piece between consecutive breakpoints of either.
+    """
+    L = ref.n
     lines = np.arange(L)
     ev_line = np.concatenate([lines, lines, ref.bp_line, m_line])
-    ev_x = np.concatenate([np.full(L, -1.0), np.full(L, -0.5), ref.bp_pos, np.repeat(px, rep)])
-    ev_kind = np.concatenate([np.zeros(L, bool), np.ones(L, bool), np.zeros(ref.bp_line.size, bool), np.ones(tot, bool)])
-    ev_key = np.concatenate([ref.start_key, mkey[mi, 0], ref.bp_right, np.repeat(pright, rep)])
+    ev_x = np.concatenate([np.full(L, -1.0), np.full(L, -0.5), ref.bp_pos, m_pos])
+    ev_kind = np.concatenate([np.zeros(L, bool), np.ones(L, bool), np.zeros(ref.bp_line.size, bool), np.ones(m_line.size, bool)])
+    ev_key = np.concatenate([ref.start_key, m_start, ref.bp_right, m_right])
     order = np.lexsort((ev_x, ev_line))
     ev_line, ev_x, ev_kind, ev_key = ev_line[order], ev_x[order], ev_kind[order], ev_key[order]
     idx = np.arange(ev_line.size)
@@ -89,11 +112,13 @@ def _line_area(ref: Scan, mkey: np.ndarray) -> float:
     nxt = np.empty_like(ev_x)
     nxt[:-1] = np.where(ev_line[1:] == ev_line[:-1], ev_x[1:], 1.0)
     nxt[-1] = 1.0
-    length = np.clip(nxt, 0.0, 1.0) - np.clip(ev_x, 0.0, 1.0)
-    return float(np.sum(length * (cur_ref != cur_m)) / L)
+    start, stop = np.clip(ev_x, 0.0, 1.0), np.clip(nxt, 0.0, 1.0)
+    bad = (cur_ref != cur_m) & (stop > start)
+    return ev_line[bad], start[bad], stop[bad], cur_ref[bad], cur_m[bad]
 
 
-def _pair(a, b):
+def pair_code(a, b):
+    """One code per unordered pair of region keys."""
     a = a.astype(np.int64)
     b = b.astype(np.int64)
     return np.minimum(a, b) * 1024 + np.maximum(a, b)
@@ -104,7 +129,7 @@ def _line_errors(ref: Scan, mkey: np.ndarray):
     between the same two regions on the method line containing it (NaN: unmatched)."""
     n_m = mkey.shape[0]
     ii, px, pl, pr = _method_lines(mkey)
-    codes, inv = np.unique(np.concatenate([_pair(pl, pr), _pair(ref.bp_left, ref.bp_right)]), return_inverse=True)
+    codes, inv = np.unique(np.concatenate([pair_code(pl, pr), pair_code(ref.bp_left, ref.bp_right)]), return_inverse=True)
     npair = codes.size
     g_m = ii * npair + inv[: ii.size]
     g_q = np.minimum((ref.line_pos[ref.bp_line] * n_m).astype(np.int64), n_m - 1) * npair + inv[ii.size :]
@@ -136,11 +161,11 @@ def _method_points(mkey: np.ndarray, dex_v: float, dex_m: float):
     ii, jj = np.nonzero(mkey[:, 1:] != mkey[:, :-1])
     x1 = (jj + 1) / n_v * dex_v
     y1 = (ii + 0.5) / n_m * dex_m
-    c1 = _pair(mkey[ii, jj], mkey[ii, jj + 1])
+    c1 = pair_code(mkey[ii, jj], mkey[ii, jj + 1])
     ii, jj = np.nonzero(mkey[1:, :] != mkey[:-1, :])
     x2 = (jj + 0.5) / n_v * dex_v
     y2 = (ii + 1) / n_m * dex_m
-    c2 = _pair(mkey[ii, jj], mkey[ii + 1, jj])
+    c2 = pair_code(mkey[ii, jj], mkey[ii + 1, jj])
     return np.concatenate([x1, x2]), np.concatenate([y1, y2]), np.concatenate([c1, c2])
 
 
@@ -202,7 +227,7 @@ def compare(mkey: np.ndarray, ref: Reference) -> dict:
     # 2-D: every exact breakpoint of the reference lines -> nearest method boundary point of the same pair
     rx = np.concatenate([ref.rows.bp_pos * dv, ref.cols.line_pos[ref.cols.bp_line] * dv])
     ry = np.concatenate([ref.rows.line_pos[ref.rows.bp_line] * dm, ref.cols.bp_pos * dm])
-    rc = np.concatenate([_pair(ref.rows.bp_left, ref.rows.bp_right), _pair(ref.cols.bp_left, ref.cols.bp_right)])
+    rc = np.concatenate([pair_code(ref.rows.bp_left, ref.rows.bp_right), pair_code(ref.cols.bp_left, ref.cols.bp_right)])
     mx, my, mc = _method_points(mkey, dv, dm)
     h = 1.5 * max(dv / mkey.shape[1], dm / mkey.shape[0])
     d2 = _nearest_same_pair(mx, my, mc, rx, ry, rc, h)
@@ -234,7 +259,7 @@ def compare(mkey: np.ndarray, ref: Reference) -> dict:
 # --------------------------------------------------------------------------
 # timing
 # --------------------------------------------------------------------------
-def _median_time(fn, repeats: int, min_total: float = 0.0):
+def median_time(fn, repeats: int, min_total: float = 0.0):
     """Median wall time of ``fn()`` over ``repeats`` runs (after one warm-up run)."""
     out = fn()
     ts = []
@@ -252,18 +277,21 @@ def _panel_study(panel, params, s, raster, base, levels, ref_lines, ref_scan, re
     res = {"reference_seconds": ref.seconds, "raster": [], "refine": []}
     for n in raster:
         reps = repeats if n <= 2048 else max(1, min(3, repeats))
-        t, pm = _median_time(lambda: compute_panel(panel, params, s.replace(resolution=n)), reps, min_total=0.2)
+        t, pm = median_time(lambda: compute_panel(panel, params, s.replace(resolution=n)), reps, min_total=0.2)
         res["raster"].append({"resolution": n, "seconds": t, "evaluations": n * n, **compare(pm.region_key(), ref)})
         del pm
     for lev in levels:
-        t, rp = _median_time(lambda: refine_panel(panel, params, s, base=base, levels=lev), repeats, min_total=0.2)
+        t, rp = median_time(lambda: refine_panel(panel, params, s, base=base, levels=lev), repeats, min_total=0.2)
         acc = compare(rp.region_key(), ref)
         res["refine"].append({"levels": lev, "resolution": rp.resolution, "seconds": t, "evaluations": rp.n_evaluated, **acc})
         del rp
+    from benchmarks.bench_exact import exact_entry  # the exact geometry, on the same reference
+
+    res["exact"] = [exact_entry(panel, params, s, ref, repeats)]
     return res
 
 
-def _all_panels(per_panel: dict, methods=("raster", "refine")) -> dict:
+def _all_panels(per_panel: dict, methods=("raster", "refine", "exact")) -> dict:
     """All panels together: total time, mean accuracy, worst boundary point."""
     panels = list(per_panel)
     agg = {}
@@ -320,11 +348,12 @@ def study(
     }
     for panel in panels:
         res = out["panels"][panel] = _panel_study(panel, params, s, raster, base, levels, ref_lines, ref_scan, repeats)
-        r_last, f_last = res["raster"][-1], res["refine"][-1]
+        r_last, f_last, ex = res["raster"][-1], res["refine"][-1], res["exact"][0]
         log(
             f"  accuracy {panel}: reference {res['reference_seconds']:.1f} s; raster {r_last['resolution']}: "
             f"{r_last['seconds'] * 1e3:.0f} ms, {r_last['misclassified']:.1e} misclassified; "
-            f"refine {f_last['resolution']}: {f_last['seconds'] * 1e3:.0f} ms, {f_last['misclassified']:.1e}"
+            f"refine {f_last['resolution']}: {f_last['seconds'] * 1e3:.0f} ms, {f_last['misclassified']:.1e}; "
+            f"exact: {ex['seconds'] * 1e3:.1f} ms, {ex['misclassified']:.1e}, worst {ex['err_max_dex']:.1e} dex"
         )
     if len(out["panels"]) > 1:
         out["all"] = _all_panels(out["panels"])

@@ -1,8 +1,10 @@
 """The speed-accuracy chart, ``figures/speed_accuracy.png``: three panels from the benchmark results.
 
 Left and middle: map accuracy (misclassified area, boundary position error)
-against computation time for the raster and the refinement
-(:mod:`benchmarks.accuracy`); right: throughput against batch size
+against computation time for the raster, the refinement and the exact
+geometry (:mod:`benchmarks.accuracy`, :mod:`benchmarks.bench_exact`; the
+exact method is one point per series, its misclassified fraction drawn at
+:data:`FLOOR` when it is below); right: throughput against batch size
 (:mod:`benchmarks.bench_scaling`).  Drawn onto a bare Figure (no pyplot).
 """
 
@@ -15,6 +17,9 @@ __all__ = ["plot"]
 C_RASTER = "#1f5fa8"
 C_REFINE = "#c0392b"
 C_OUTCOME = "#6c3483"
+C_EXACT = "#1e8449"
+#: Misclassified fractions below this are drawn at it (the exact method has 0 after arbitration).
+FLOOR = 1e-15
 
 
 def _mark_points(ax, xs, ys, labels, color, dx=4, dy=4):
@@ -55,7 +60,7 @@ def _accuracy_panels(ax0, ax1, acc: dict) -> None:
         for method, color in (("raster", C_RASTER), ("refine", C_REFINE)):
             rows = data[method]
             t = np.array([r["seconds"] for r in rows])
-            f = np.array([max(r["misclassified"], 1e-9) for r in rows])
+            f = np.array([max(r["misclassified"], FLOOR) for r in rows])
             e = np.array([r["err_mean_dex"] for r in rows])
             alpha = 1.0 if name == main else 0.55
             ax0.plot(t, f, ls=ls, marker=mk, ms=3.5, lw=lw, color=color, alpha=alpha)
@@ -68,6 +73,7 @@ def _accuracy_panels(ax0, ax1, acc: dict) -> None:
                 lab = [str(rows[i]["resolution"]) for i in keep]
                 _mark_points(ax0, t[keep], f[keep], lab, color, dx=-2 if up else 3, dy=5 if up else -9)
                 _mark_points(ax1, t[keep], e[keep], lab, color, dx=-2 if up else 3, dy=5 if up else -9)
+    _exact_points(ax0, ax1, series, main)
     for ax, ylabel, title in (
         (ax0, "misclassified fraction of the log-log panel area", "Map accuracy against time"),
         (ax1, "boundary position error [dex]", "Boundary position error against time"),
@@ -79,14 +85,32 @@ def _accuracy_panels(ax0, ax1, acc: dict) -> None:
     handles = [
         Line2D([], [], color=C_RASTER, lw=1.8, label="raster: compute_panel (numbers: pixels per axis)"),
         Line2D([], [], color=C_REFINE, lw=1.8, label=f"refine: refine_panel, {acc['refine_base']}$^2$ base (effective pixels)"),
+        Line2D([], [], color=C_EXACT, lw=0, marker="*", ms=8, label=f"exact: exact_panel, polygons (misclassified < {FLOOR:g} drawn at it)"),
     ]
     handles += [Line2D([], [], color="0.3", marker=mk, ls=ls, lw=lw, ms=3.5, label=name) for name, _, (mk, ls), lw in series]
-    ax0.legend(handles=handles, fontsize=6.5, loc="lower left", framealpha=0.92)
+    ax0.legend(handles=handles, fontsize=6.5, loc="center left", framealpha=0.92)
     h1 = [
         Line2D([], [], color="0.3", marker="D", ls="-", lw=1.8, ms=3.5, label="mean over all exact boundary points"),
         Line2D([], [], color="0.3", marker="D", ls=":", lw=0.9, ms=3.0, mfc="white", label="maximum (worst boundary point)"),
     ]
-    ax1.legend(handles=h1, fontsize=6.5, loc="lower left", framealpha=0.92)
+    ax1.legend(handles=h1, fontsize=6.5, loc="center left", framealpha=0.92)
+
+
+def _exact_points(ax0, ax1, series, main: str) -> None:
+    """The exact method: one star per series (misclassified area; mean and, for all panels, worst boundary error)."""
+    for name, data, _, _ in series:
+        rows = data.get("exact") or []
+        if not rows:
+            continue
+        r = rows[0]
+        big = name == main
+        kw = dict(marker="*", ms=10 if big else 7, color=C_EXACT, ls="none", alpha=1.0 if big else 0.55, zorder=5)
+        ax0.plot([r["seconds"]], [max(r["misclassified"], FLOOR)], **kw)
+        ax1.plot([r["seconds"]], [r["err_mean_dex"]], **kw)
+        if big:
+            ax1.plot([r["seconds"]], [r["err_max_dex"]], marker="*", ms=9, color=C_EXACT, mfc="white", ls="none", zorder=5)
+            _mark_points(ax0, [r["seconds"]], [max(r["misclassified"], FLOOR)], ["exact"], C_EXACT)
+            _mark_points(ax1, [r["seconds"]], [r["err_mean_dex"]], ["exact"], C_EXACT)
 
 
 def _throughput_panel(ax2, thr: dict, targets: dict | None) -> None:

@@ -130,6 +130,30 @@ def _startup_ratio(res: dict) -> str:
     )
 
 
+def _exact_all_panels(res: dict) -> str:
+    ex = res["exact"]
+    per = ex["panels"]
+    return (
+        f"{ex['all_seconds'] * 1e3:.1f} ms median ({ex['all_best_seconds'] * 1e3:.1f} ms best of {ex['all_repeats']}) for "
+        "all eight panels: discover the candidate curves (one 7 x 3 evaluation of the rules with recording inputs), "
+        "slab lines and crossings (a few vectorized evaluations of the thresholds), one vectorized classification of "
+        f"all trapezoids (5 points each; {sum(d['n_trapezoids'] for d in per.values())} trapezoids over "
+        f"{len(per)} panels of the accuracy study), the merge into polygons in pure Python, and the label anchors "
+        "(exact for convex polygons, a batched polylabel search otherwise).  Per panel (accuracy study, with anchors): "
+        + ", ".join(f"{k} {v['seconds'] * 1e3:.1f}" for k, v in per.items()) + " ms.  No pixel is evaluated."
+    )
+
+
+def _exact_boundary_error(res: dict) -> str:
+    ex = res["exact"]
+    return (
+        f"Worst of the {len(ex['panels'])} panels: {ex['err_max_dex']:.1e} dex in the log10 v - log10 m plane "
+        f"({ex['err_line_max_dex']:.1e} dex along the reference lines); the reference itself is bisected to "
+        f"2^-34 of a scan step, so this is the reference's precision, not the geometry's (crossings are polished to "
+        f"1e-14 dex).  Reference: {ex['reference']}."
+    )
+
+
 #: target key -> explanation function.
 EXPLAIN = {
     "classify_throughput": _classify_throughput,
@@ -138,6 +162,8 @@ EXPLAIN = {
     "peak_memory_batch": _peak_memory_batch,
     "panel_2000": _panel_2000,
     "map_all_png": _map_all_png,
+    "exact_all_panels": _exact_all_panels,
+    "exact_boundary_error": _exact_boundary_error,
     "startup_ratio": _startup_ratio,
 }
 

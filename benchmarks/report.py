@@ -22,6 +22,8 @@ def fmt(v: float, unit: str) -> str:
         return f"{v:.0f} MiB"
     if unit == "x":
         return f"{v:.2f}x" if v < 10 else f"{v:.0f}x"
+    if unit == "dex":
+        return f"{v:.1e} dex"
     return f"{v:g} {unit}"
 
 
@@ -135,13 +137,17 @@ def _accuracy_md(res: dict) -> list[str]:
     L.append("![speed-accuracy chart](../figures/speed_accuracy.png)")
     L.append("")
     L.append(
-        "Two ways to compute a panel: **raster** (`dustmap.maps.compute_panel`, every pixel evaluated) at "
+        "Three ways to compute a panel: **raster** (`dustmap.maps.compute_panel`, every pixel evaluated) at "
         f"{', '.join(str(r) for r in a['raster_resolutions'])} pixels per axis, and **refine** "
         f"(`dustmap.maps.refine_panel`): a {a['refine_base']} x {a['refine_base']} raster, then only pixels with a differing "
         "neighbour are split 2 x 2 and evaluated, level after level (quadtree), with the same panel rules at the refined "
         "points; effective resolution "
         f"{a['refine_base']} x 2^levels, levels {a['refine_levels'][0]} ... {a['refine_levels'][-1]}.  Times are the median of "
-        "several calls; refine's time is for the quadtree (`RefinedPanel`), without expanding it to a dense grid."
+        "several calls; refine's time is for the quadtree (`RefinedPanel`), without expanding it to a dense grid.  "
+        "A third method, **exact** (`dustmap.maps.exact.exact_panel`, the regions as polygons and the boundaries as "
+        "polylines, with the label anchors; docs/maps.md Sect. 7), is one point: it has no resolution.  Its boundaries are "
+        "intersected with the reference lines, and every interval where it and the reference disagree is decided by "
+        "the panel rules at its midpoint (`benchmarks/bench_exact.py`)."
     )
     L.append("")
     L.append(
@@ -163,10 +169,10 @@ def _accuracy_md(res: dict) -> list[str]:
         L.append("")
         L.append("| method | pixels/axis | time | evaluations | misclassified | boundary error mean / max [dex] |")
         L.append("|---|---:|---:|---:|---:|---:|")
-        for method in ("raster", "refine"):
-            for r in data[method]:
+        for method in ("raster", "refine", "exact"):
+            for r in data.get(method, []):
                 L.append(
-                    f"| {method} | {r['resolution']} | {r['seconds'] * 1e3:.1f} ms | {r['evaluations']:.3g} | "
+                    f"| {method} | {r['resolution'] or '(exact)'} | {r['seconds'] * 1e3:.1f} ms | {r['evaluations']:.3g} | "
                     f"{r['misclassified']:.2e} | {r['err_mean_dex']:.2g} / {r['err_max_dex']:.2g} |"
                 )
         L.append("")
@@ -251,8 +257,24 @@ def _summary_errors(res: dict) -> list[str]:
     return txt
 
 
+def _summary_exact(res: dict) -> list[str]:
+    ex = res.get("exact")
+    if not ex:
+        return []
+    missed = max(d.get("reference_missed", 0.0) for d in ex["panels"].values())
+    return [
+        f"The exact geometry of all eight panels, with every label anchor, takes {ex['all_seconds'] * 1e3:.1f} ms "
+        f"(median; best {ex['all_best_seconds'] * 1e3:.1f} ms); its worst boundary point lies {ex['err_max_dex']:.1e} dex "
+        f"from the reference's (the reference's own precision), and along the lines {ex['err_line_max_dex']:.1e} dex.  "
+        f"Where it and the reference disagree the rules side with the geometry: up to {missed:.1e} of the area "
+        "(thin tips of the pP S3 region and of the Exp 18 polygon that no reference scan point or bisection midpoint "
+        "touched) is missing from the reference, not from the polygons; the misclassified fraction left is "
+        f"{ex['misclassified_max']:.1e}."
+    ]
+
+
 def _accuracy_summary(res: dict) -> list[str]:
-    return ["**Reading the chart.**", " ".join(_summary_methods(res) + _summary_errors(res)), ""]
+    return ["**Reading the chart.**", " ".join(_summary_methods(res) + _summary_exact(res) + _summary_errors(res)), ""]
 
 
 def render_markdown(res: dict) -> str:

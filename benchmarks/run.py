@@ -47,6 +47,7 @@ import dustmap  # noqa: E402
 from benchmarks import (  # noqa: E402
     accuracy,
     bench_classify,
+    bench_exact,
     bench_maps,
     bench_memory,
     bench_outcome,
@@ -131,6 +132,7 @@ STEPS = (
     ("startup", startup.run),
     ("batch_scaling", bench_scaling.run),
     ("accuracy", _accuracy),
+    ("exact", bench_exact.run),
     ("profiles", profiles.run),
     ("numpy_op_ns", lambda ctx: common.numpy_op_costs()),
 )
@@ -143,6 +145,8 @@ TARGETS = {
     "peak_memory_batch": (1024.0, "max", "MiB", "peak RSS of a chunked 1e7-collision batch run", lambda r: r["memory"]["cli_batch_peak_mib"]),
     "panel_2000": (0.1, "max", "s", "one panel at 2000 x 2000 (slowest of the eight)", lambda r: r["panels"]["slowest_median_s"]),
     "map_all_png": (3.0, "max", "s", "`dustmap map --all` to PNG, wall incl. start-up", lambda r: r["map_all"]["median_s"]),
+    "exact_all_panels": (0.020, "max", "s", "exact geometry of all eight panels, with label anchors", lambda r: r["exact"]["all_seconds"]),
+    "exact_boundary_error": (1e-9, "max", "dex", "exact geometry: worst boundary point vs the bisected reference", lambda r: r["exact"]["err_max_dex"]),
     "startup_ratio": (1.5, "max", "x", "CLI start-up / `python -c \"import numpy, click, yaml, rich\"` (worst case)", lambda r: r["startup"]["worst_ratio"]),
 }
 

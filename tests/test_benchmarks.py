@@ -22,6 +22,8 @@ TARGETS = (
     "peak_memory_batch",
     "panel_2000",
     "map_all_png",
+    "exact_all_panels",
+    "exact_boundary_error",
     "startup_ratio",
 )
 
@@ -62,10 +64,18 @@ def test_quick_benchmark(tmp_path):
         for method in ("raster", "refine"):
             rows = acc["panels"][panel][method]
             assert rows and all(r["seconds"] > 0 and 0 <= r["misclassified"] < 1 for r in rows)
+    for panel in ("pP", "pC"):  # the exact geometry on the same reference: exact to the reference's precision
+        (ex,) = acc["panels"][panel]["exact"]
+        assert ex["seconds"] > 0 and ex["resolution"] is None and ex["n_trapezoids"] > 10
+        assert ex["misclassified"] < 1e-9 and ex["err_max_dex"] < 1e-9 and ex["unmatched"] == 0.0
+    ex = res["exact"]
+    assert ex["all_seconds"] > 0 and ex["all_best_seconds"] <= ex["all_seconds"]
+    assert set(ex["panels"]) == {"pP", "pC"} and ex["err_max_dex"] < 1e-9
     assert res["batch_scaling"]["classify"][0]["batch"] == 1
     md = (tmp_path / "performance.md").read_text()
     assert "| benchmark | measured | target | verdict | margin |" in md
     assert "python benchmarks/run.py" in md
+    assert "| exact | (exact) |" in md and "exact geometry of all eight panels" in md
     png = (tmp_path / "speed_accuracy.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     after = {p: p.stat().st_mtime_ns for p in committed if p.exists()}
