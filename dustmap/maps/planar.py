@@ -10,7 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["RingEdges", "signed_distance"]
+__all__ = ["RingEdges", "signed_distance", "next_points"]
+
+
+def next_points(ring: np.ndarray) -> np.ndarray:
+    """The ring's points shifted by one (each point's successor; ``np.roll(ring, -1, axis=0)``, cheaper)."""
+    return np.concatenate((ring[1:], ring[:1]))
 
 
 class RingEdges:
@@ -18,7 +23,7 @@ class RingEdges:
 
     def __init__(self, rings):
         A = np.concatenate(rings)
-        B = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+        B = np.concatenate([next_points(r) for r in rings])
         self.ax, self.ay = A[:, 0], A[:, 1]
         self.dx, self.dy = B[:, 0] - A[:, 0], B[:, 1] - A[:, 1]
         L2 = self.dx * self.dx + self.dy * self.dy

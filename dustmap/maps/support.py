@@ -5,7 +5,7 @@ distance to the experimentally confirmed domains (i.e. the boxes in
 Fig. 11)".  :func:`support` gives, for any collisions, the distance in dex to
 the nearest experiment drawn on the panel of their collision type
 (Sect. 4 paragraphs, ``configs/experiments.yaml``), and which experiment it
-is.  How the distance is measured (docs/maps.md Sect. 9, decision D23):
+is.  How the distance is measured (docs/maps.md Sect. 9):
 
 * in the (log10 v, log10 m_p) plane of Fig. 11 (m_p = projectile mass),
   Euclidean, one decade of either counting 1: the maps are log-log, the

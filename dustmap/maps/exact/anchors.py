@@ -13,14 +13,15 @@ import math
 
 import numpy as np
 
-from ..planar import RingEdges
+from ..planar import RingEdges, next_points
 
 __all__ = ["polylabel", "polylabel_search", "chebyshev_convex"]
 
 
 def _signed_area(P) -> float:
     x, y = P[:, 0], P[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    Q = next_points(P)
+    return 0.5 * float(np.dot(x, Q[:, 1]) - np.dot(Q[:, 0], y))
 
 
 def _convex(ring) -> bool:
@@ -110,8 +111,9 @@ def _centroid(ex):
     if ar == 0:
         return float(ex[0, 0]), float(ex[0, 1])
     xx, yy = ex[:, 0], ex[:, 1]
-    cr = xx * np.roll(yy, -1) - np.roll(xx, -1) * yy
-    return float(np.sum((xx + np.roll(xx, -1)) * cr) / (6 * ar)), float(np.sum((yy + np.roll(yy, -1)) * cr) / (6 * ar))
+    nx, ny = next_points(xx), next_points(yy)
+    cr = xx * ny - nx * yy
+    return float(np.sum((xx + nx) * cr) / (6 * ar)), float(np.sum((yy + ny) * cr) / (6 * ar))
 
 
 def polylabel_search(rings, precision: float = 1e-3, max_cells: int = 256):

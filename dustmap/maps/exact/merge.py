@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..planar import next_points
 from .shapes import Boundary, FramePiece, GeometryError, Polygon, RegionGeometry
 
 __all__ = ["EdgeSet", "directed_edges", "region_rings", "assemble_region", "chain_boundaries", "frame_pieces"]
@@ -199,7 +200,7 @@ def _point_in_ring(pt, ring) -> bool:
     x, y = pt
     P = np.asarray(ring)
     x1, y1 = P[:, 0], P[:, 1]
-    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    x2, y2 = next_points(x1), next_points(y1)
     span = (y1 > y) != (y2 > y)
     xc = x1[span] + (y - y1[span]) * (x2[span] - x1[span]) / (y2[span] - y1[span])
     return bool(np.count_nonzero(xc > x) % 2)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..planar import next_points
 from .shapes import PanelGeometry
 
 __all__ = ["rasterize"]
@@ -21,7 +22,7 @@ def _toggles(region, yc: np.ndarray, xc: np.ndarray) -> np.ndarray:
     for pg in region.polygons:
         for ring in pg.log_rings():
             x1, y1 = ring[:, 0], ring[:, 1]
-            x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+            x2, y2 = next_points(x1), next_points(y1)
             for a, b, c, d in zip(x1, y1, x2, y2):
                 if b == d:
                     continue

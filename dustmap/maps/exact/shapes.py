@@ -18,6 +18,7 @@ from functools import cached_property
 import numpy as np
 
 from ...model.params import Params
+from ..planar import next_points
 from ..settings import MapSettings, panel_is_different
 
 __all__ = [
@@ -397,7 +398,7 @@ def _cross_section(region: RegionGeometry, y: float) -> list:
     for pg in region.polygons:
         for r in pg.log_rings():
             x1, y1 = r[:, 0], r[:, 1]
-            x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+            x2, y2 = next_points(x1), next_points(y1)
             span = (y1 > y) != (y2 > y)
             xs.extend((x1[span] + (y - y1[span]) * (x2[span] - x1[span]) / (y2[span] - y1[span])).tolist())
     xs.sort()
