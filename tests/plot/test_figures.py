@@ -4,9 +4,9 @@ Golden images live in tests/baseline/ and are compared by pytest-mpl (the
 repository's pytest addopts pass ``--mpl --mpl-baseline-path=tests/baseline``).
 
 * ``test_geometry_*``: a text-free rendering (no text, ticks or labels) of
-  the exact geometry of every panel on a 200 x 200 pixel figure, compared
-  exactly (tolerance 0).  It contains only filled paths, hatching, lines and
-  outlines.
+  the exact geometry of every panel on a 200 x 200 pixel figure (and of the
+  ``--support`` contours on pC and of Fig. 10), compared exactly (tolerance
+  0).  It contains only filled paths, hatching, lines and outlines.
 * ``test_composite_figure`` / ``test_single_panel_figure``: the full figures
   with text, compared exactly only under the pinned matplotlib version
   (pyproject ``[test]`` extra: matplotlib==3.11.2), skipped otherwise, since
@@ -84,6 +84,24 @@ def test_geometry(panel):
     fig = Figure(figsize=(2.0, 2.0), dpi=100)
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     draw_panel(ax, pm, text=False)
+    return fig
+
+
+@pytest.mark.mpl_image_compare(tolerance=0, style="default")
+def test_geometry_support_pC():
+    """The --support contours on pC, text-free (no contour labels)."""
+    fig = Figure(figsize=(2.0, 2.0), dpi=100)
+    draw_panel(fig.add_axes((0.0, 0.0, 1.0, 1.0)), exact_panel("pC", P), text=False, support=True)
+    return fig
+
+
+@pytest.mark.mpl_image_compare(tolerance=0, style="default")
+def test_geometry_types():
+    """Fig. 10 (--types), text-free."""
+    from dustmap.plot import draw_types, types_figure
+
+    fig = types_figure(dpi=50)
+    draw_types(fig, P, text=False)
     return fig
 
 
