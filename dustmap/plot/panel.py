@@ -90,6 +90,21 @@ def _axes_style(ax, pm, text: bool, xlabel: bool, ylabel: bool, xticklabels: boo
         ax.set_ylabel(YLABEL, fontsize=AXIS_LABEL_SIZE, labelpad=2)
 
 
+def _support(ax, pm, experiments, text: bool):
+    """The distance contours to the boxes of the given (or the packaged) Table 1."""
+    from .support import draw_support
+
+    return draw_support(ax, pm, None if isinstance(experiments, str) or experiments is None else experiments, text)
+
+
+def _title(ax, pm, title):
+    """The panel name and its description (``title=True``), or the given text."""
+    if title is True:
+        size = "different-sized" if pm.is_different else "similar-sized"
+        title = rf"$\mathbf{{{pm.panel}}}$: {panel_description(pm.panel)} ({size})"
+    return ax.set_title(title, fontsize=AXIS_LABEL_SIZE, pad=3)
+
+
 def _resolve_experiments(pm, experiments):
     """``None`` -> no boxes; ``"default"`` -> the packaged Table 1; else a list of Experiment."""
     if experiments is None:
@@ -156,17 +171,8 @@ def draw_panel(
     _axes_style(ax, pm, text, xlabel, ylabel, xticklabels, yticklabels)
     artists: dict = _layers(ax, pm, text)
     artists["experiments"] = experiment_artists(ax, _resolve_experiments(pm, experiments), text)
-    artists["support"] = None
-    if support:
-        from .support import draw_support
-
-        artists["support"] = draw_support(ax, pm, None if isinstance(experiments, str) or experiments is None else experiments, text)
-    artists["title"] = None
-    if text and title:
-        if title is True:
-            size = "different-sized" if pm.is_different else "similar-sized"
-            title = rf"$\mathbf{{{pm.panel}}}$: {panel_description(pm.panel)} ({size})"
-        artists["title"] = ax.set_title(title, fontsize=AXIS_LABEL_SIZE, pad=3)
+    artists["support"] = _support(ax, pm, experiments, text) if support else None
+    artists["title"] = _title(ax, pm, title) if (text and title) else None
     from .figures import draw_key  # the key belongs to the figure layouts
 
     key = dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, support=support)

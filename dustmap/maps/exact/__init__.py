@@ -42,6 +42,7 @@ from .curves import MAX_PIECES, SAMPLE_TOL, STRAIGHT_TOL
 from .document import SCHEMA as BOUNDARIES_SCHEMA
 from .document import boundaries_document
 from .frame import PanelFrame
+from .geometry import PanelGeometry
 from .panel import exact_all, exact_panel
 from .raster import rasterize
 from .shapes import (
@@ -49,7 +50,6 @@ from .shapes import (
     CurveInfo,
     FramePiece,
     GeometryError,
-    PanelGeometry,
     Polygon,
     ProbabilityRule,
     RegionGeometry,

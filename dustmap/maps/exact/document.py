@@ -12,7 +12,8 @@ import json
 from typing import Any
 
 from ..settings import panel_description
-from .shapes import PanelGeometry, Polygon
+from .geometry import PanelGeometry
+from .shapes import Polygon
 
 __all__ = ["SCHEMA", "boundaries_document", "dumps"]
 

@@ -21,7 +21,8 @@ from .breakpoints import Breakpoints, find_breakpoints
 from .curves import CandidateCurves, discover
 from .frame import PanelFrame
 from .merge import assemble_region, chain_boundaries, directed_edges, frame_pieces, region_rings
-from .shapes import CurveInfo, PanelGeometry, RegionKey
+from .geometry import PanelGeometry
+from .shapes import CurveInfo, RegionKey
 from .trapezoids import Trapezoids, build_trapezoids, probability_rules, snap_vertices
 
 __all__ = ["exact_panel", "exact_all"]

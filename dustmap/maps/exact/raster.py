@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..planar import next_points
-from .shapes import PanelGeometry
+from .geometry import PanelGeometry
 
 __all__ = ["rasterize"]
 
