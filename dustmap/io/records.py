@@ -192,7 +192,7 @@ def outcome_record(
         outs.append(
             {
                 **_entry(entry, c, i),
-                "equations": equations(label, rec["type"], rec["projectile"]["mass"], rec["v"], params, variant),
+                "equations": equations(label, rec["type"], _f(c.mp[i]), _f(c.v[i]), params, variant),
                 "mass_transferred": _f(prod.mass_transferred[i]),
                 "mass_eroded": _f(prod.mass_eroded[i]),
                 "target_mass_change": _f(prod.target_mass_change[i]),
