@@ -10,7 +10,7 @@ from exact_helpers import boundary_segments_px, distance_to_segments
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from dustmap.maps import MapSettings, compute_all, exact_all
+from dustmap.maps import MapSettings, compute_panel, exact_all
 from dustmap.model.params import load_params
 from dustmap.plot import COMPOSITE_SIZE, GROWTH_COLOURS, draw_all, draw_panel, draw_single, panel_figure
 
@@ -22,11 +22,6 @@ def maps():
     return exact_all(P)
 
 
-@pytest.fixture(scope="module")
-def rasters():
-    return compute_all(P, MapSettings(resolution=300))
-
-
 def _panel_axes(pm, **kw):
     fig = Figure(figsize=(4, 4), dpi=72)
     ax = fig.add_axes((0.15, 0.15, 0.8, 0.8))
@@ -36,8 +31,8 @@ def _panel_axes(pm, **kw):
 # --------------------------------------------------------------------------
 # vector output, exact rendering, support contours, Fig. 10
 # --------------------------------------------------------------------------
-def test_pdf_and_svg_contain_no_raster_image(maps, rasters, tmp_path):
-    for name, panel in (("exact", maps["pC"]), ("raster", rasters["pC"])):
+def test_pdf_and_svg_contain_no_raster_image(maps, tmp_path):
+    for name, panel in (("exact", maps["pC"]), ("raster", compute_panel("pC", P, MapSettings(resolution=100)))):
         fig = panel_figure(dpi=50)
         draw_single(fig, panel, support=True)
         fig.savefig(tmp_path / f"{name}.pdf")
@@ -92,9 +87,11 @@ def test_support_contours(maps):
     assert arts["support"] is None
 
 
-def test_draw_all_takes_rasters_too(rasters):
+def test_draw_all_takes_rasters_too():
+    from dustmap.maps import compute_all
+
     fig = Figure(figsize=COMPOSITE_SIZE, dpi=30)
-    out = draw_all(fig, rasters, support=True)
+    out = draw_all(fig, compute_all(P, MapSettings(resolution=60)), support=True)
     assert len(fig.axes) == 8 and len(out["pC"]["axes"].images) == 1
     assert out["cc"]["support"] is None and out["pC"]["support"] is not None
 

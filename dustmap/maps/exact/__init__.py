@@ -45,30 +45,13 @@ from .frame import PanelFrame
 from .geometry import PanelGeometry
 from .panel import exact_all, exact_panel
 from .raster import rasterize
-from .shapes import (
-    Boundary,
-    CurveInfo,
-    FramePiece,
-    GeometryError,
-    Polygon,
-    ProbabilityRule,
-    RegionGeometry,
-    RegionKey,
-)
+from .shapes import Boundary, CurveInfo, FramePiece, GeometryError, Polygon, ProbabilityRule, RegionGeometry, RegionKey
 
 __all__ = [
     "SNAP",
     "STRAIGHT_TOL",
     "SAMPLE_TOL",
     "MAX_PIECES",
-    "GeometryError",
-    "RegionKey",
-    "ProbabilityRule",
-    "Polygon",
-    "RegionGeometry",
-    "Boundary",
-    "FramePiece",
-    "CurveInfo",
     "PanelGeometry",
     "PanelFrame",
     "exact_panel",
@@ -77,4 +60,12 @@ __all__ = [
     "boundaries_document",
     "polylabel",
     "rasterize",
+    "GeometryError",
+    "RegionKey",
+    "ProbabilityRule",
+    "Polygon",
+    "RegionGeometry",
+    "Boundary",
+    "FramePiece",
+    "CurveInfo",
 ]

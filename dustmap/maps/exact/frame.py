@@ -10,7 +10,7 @@ ratio x m_p, the held-fixed filling factors, S1 with m_mu = m_p), exactly as
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import NamedTuple
 
 import numpy as np
@@ -35,7 +35,7 @@ class Evaluation(NamedTuple):
     code: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PanelFrame:
     """A panel, its parameter set and its held-fixed settings (docs/model.md D2).
 
@@ -73,9 +73,15 @@ class PanelFrame:
         return cls(panel, params, settings, r_m, panel_ratio(panel, settings), phi_p, phi_t, lx, ly)
 
     @classmethod
-    def of(cls, geometry) -> "PanelFrame":
-        """The frame of a :class:`~dustmap.maps.exact.PanelGeometry` (or a PanelMap)."""
-        return cls.build(geometry.panel, geometry.params, geometry.settings)
+    def of(cls, panel) -> "PanelFrame":
+        """The frame of a :class:`~dustmap.maps.exact.PanelGeometry` (itself) or of a PanelMap."""
+        if isinstance(panel, PanelFrame):
+            return panel
+        return cls.build(panel.panel, panel.params, panel.settings)
+
+    def frame_fields(self) -> dict:
+        """The frame's own fields by name (to build a geometry on it)."""
+        return {f.name: getattr(self, f.name) for f in fields(PanelFrame)}
 
     @property
     def ctype(self) -> int:

@@ -11,24 +11,29 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...model.params import Params
 from ..planar import next_points
-from ..settings import MapSettings, panel_is_different
+from ..settings import panel_is_different
+from .frame import PanelFrame
 from .shapes import RegionGeometry
 
 __all__ = ["PanelGeometry"]
 
 
 @dataclass(frozen=True, eq=False)
-class PanelGeometry:
+class PanelGeometry(PanelFrame):
     """The exact geometry of one panel (:func:`dustmap.maps.exact.exact_panel`).
 
-    The attributes a figure needs are the same as :class:`dustmap.maps.PanelMap`'s
-    (``panel``, ``settings``, ``params``, ``r_m``, ``ratio``, ``phi_p``,
-    ``phi_t``, ``extent``, ``is_different``), so the figure layouts take either.
+    A :class:`PanelFrame` (the panel, its parameters and held-fixed settings,
+    so ``g.evaluate(m, v)`` runs the panel's rules) with its regions and
+    boundaries.  The attributes a figure needs are the same as
+    :class:`dustmap.maps.PanelMap`'s (``panel``, ``settings``, ``params``,
+    ``r_m``, ``ratio``, ``phi_p``, ``phi_t``, ``extent``, ``is_different``),
+    so the figure layouts take either.
 
     Attributes
     ----------
+    extent : (float, float, float, float)
+        (v_min, v_max, m_min, m_max): the axis limits.
     regions : tuple of RegionGeometry
         One per region key, by decreasing area.
     boundaries : tuple of Boundary
@@ -46,13 +51,6 @@ class PanelGeometry:
         True if some curve needed chord sampling.
     """
 
-    panel: str
-    params: Params
-    settings: MapSettings
-    r_m: float
-    ratio: float
-    phi_p: float
-    phi_t: float
     extent: tuple
     regions: tuple
     boundaries: tuple
@@ -120,8 +118,6 @@ class PanelGeometry:
 
         Evaluated at the middle of the region's widest horizontal cross-section at each mass.
         """
-        from .frame import PanelFrame
-
         m = np.atleast_1d(np.asarray(m, dtype=float))
         v = np.full(m.shape, np.nan)
         for i, yy in enumerate(np.log10(m)):
@@ -132,7 +128,7 @@ class PanelGeometry:
         out = np.full(m.shape, np.nan)
         ok = np.isfinite(v)
         if np.any(ok):
-            out[ok] = PanelFrame.of(self).evaluate(m[ok], v[ok]).prob
+            out[ok] = self.evaluate(m[ok], v[ok]).prob
         return out
 
 

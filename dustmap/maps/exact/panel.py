@@ -119,7 +119,7 @@ def exact_panel(panel: str, params: Params | None = None, settings: MapSettings 
         sel = tz.slab == k
         slabs.append((bp.y[k], bp.y[k + 1], tz.xl0[sel], tz.xl1[sel], tz.xr0[sel], tz.xr1[sel], tz.code[sel]))
     return PanelGeometry(
-        panel=panel, params=p, settings=s, r_m=frame.r_m, ratio=frame.ratio, phi_p=frame.phi_p, phi_t=frame.phi_t,
+        **frame.frame_fields(),
         extent=(float(s.v_range[0]), float(s.v_range[1]), float(s.m_range[0]), float(s.m_range[1])),
         regions=tuple(regions),
         boundaries=tuple(chain_boundaries(es, xy, keys)),
