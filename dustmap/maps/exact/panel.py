@@ -79,9 +79,9 @@ def exact_panel(panel: str, params: Params | None = None, settings: MapSettings 
     Parameters
     ----------
     panel : str
-        One of ``pp pP cc cC cp cP pc pC``.
+        The collision type (:data:`dustmap.maps.PANEL_ORDER`).
     params : Params, optional
-        Default: the packaged Güttler et al. (2010) set.
+        The parameter set; ``None`` loads the packaged one (Table 2).
     settings : MapSettings, optional
         What the map holds fixed (D2) and its axes; ``resolution`` is not used.
     check : bool
