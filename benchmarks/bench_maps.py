@@ -48,4 +48,4 @@ def run_map_all(ctx: Context) -> dict:
             subprocess.run(argv, env=child_env(), check=True, capture_output=True)
             walls.append(time.perf_counter() - t0)
     ctx.log(f"map --all: {statistics.median(walls):.2f} s wall")
-    return {"median_s": statistics.median(walls), "times_s": walls, "command": "dustmap map --all -o all.png (resolution 1000, 200 dpi)"}
+    return {"median_s": statistics.median(walls), "times_s": walls, "command": "dustmap map --all -o all.png (exact geometry, 200 dpi)"}

@@ -115,8 +115,8 @@ def _panel_2000(res: dict) -> str:
 def _map_all_png(res: dict) -> str:
     mp = res["profiles"].get("map_all")
     return (
-        f"{res['map_all']['median_s']:.2f} s wall for start-up, eight 1000 x 1000 panels, region labels, threshold "
-        "lines, experiment boxes and the PNG"
+        f"{res['map_all']['median_s']:.2f} s wall for start-up, the exact geometry of the eight panels (vector paths), "
+        "region labels, threshold lines, experiment boxes and the PNG"
         + (": " + "; ".join(f"{k} {v['seconds']:.2f} s ({v['share'] * 100:.0f}%)" for k, v in mp["stages"].items()) + "."
            if mp else " (quick mode: not profiled).")
     )

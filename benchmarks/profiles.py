@@ -25,9 +25,9 @@ CLASSIFY_STAGES = {
     "breakup body (breakup_is_target)": ("products.py", "breakup_is_target"),
 }
 MAP_STAGES = {
-    "eight 1000 x 1000 panels (compute_all)": ("grid.py", "compute_all"),
-    "region labels (region_labels)": ("geometry.py", "region_labels"),
-    "threshold lines (panel_boundaries)": ("geometry.py", "panel_boundaries"),
+    "exact geometry of the eight panels (exact_all)": ("panel.py", "exact_all"),
+    "label anchors (polylabel)": ("anchors.py", "polylabel"),
+    "experiment boxes and numbers (experiment_artists)": ("experiments.py", "experiment_artists"),
     "rendering and PNG encoding (savefig)": ("figure.py", "savefig"),
 }
 OUTCOME_STAGES = {
