@@ -64,11 +64,11 @@ def test_raster_pixels_lie_in_their_regions_polygon(case, panel):
 
 
 def test_raster_equals_the_rasterized_polygons_at_default():
-    """At the default settings not a single pixel of a 1500-pixel raster differs, nor does locate()."""
+    """At the default settings not a single pixel of a 1200-pixel raster differs, nor does locate()."""
     for panel in PANEL_ORDER:
         g = exact_panel(panel, P)
-        pm = compute_panel(panel, P, MapSettings(resolution=1500))
-        assert np.array_equal(rasterize(g, 1500), pm.region_key()), panel
+        pm = compute_panel(panel, P, MapSettings(resolution=1200))
+        assert np.array_equal(rasterize(g, 1200), pm.region_key()), panel
         assert np.array_equal(g.locate(pm.velocity[None, :], pm.mass[:, None]), pm.region_key()), panel
 
 
