@@ -9,6 +9,8 @@ m_mu = m_p and classify the true reduced mass (D2, docs/maps.md Sect. 2).
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from exact_helpers import key_at, mismatch_distance
@@ -105,7 +107,7 @@ def test_classify_grid_lies_in_the_polygons_outside_the_s1_band(panel):
         assert band.sum() > 100 and np.all(ras[band] != s1)  # the band is really there, and it is not S1 on the map
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=int(os.environ.get("DUSTMAP_FUZZ", "12")), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     panel=st.sampled_from(PANEL_ORDER),
     log_ratio_s=st.floats(0.0, 1.0),
@@ -113,11 +115,14 @@ def test_classify_grid_lies_in_the_polygons_outside_the_s1_band(panel):
     phi_p=st.floats(0.05, 0.39),
     phi_compact=st.floats(0.4, 1.0),
     epsilon=st.floats(0.02, 0.5),
+    window=st.tuples(st.floats(-14, -1), st.floats(0.5, 16), st.floats(-5, 2), st.floats(0.5, 9)),
 )
-def test_random_settings_stay_exact(panel, log_ratio_s, log_ratio_d, phi_p, phi_compact, epsilon):
-    """Any settings: polygons vs a 300-pixel raster, and every boundary separates its two regions at 1e-10 dex."""
+def test_random_settings_stay_exact(panel, log_ratio_s, log_ratio_d, phi_p, phi_compact, epsilon, window):
+    """Any settings and axes: polygons vs a 300-pixel raster, and every boundary separates its regions at 1e-10 dex."""
     p = P.replace(epsilon=epsilon)
-    s = MapSettings(ratio_similar=10.0**log_ratio_s, ratio_different=10.0**log_ratio_d, phi_porous=phi_p, phi_compact=phi_compact)
+    m0, dm, v0, dv = window
+    s = MapSettings(ratio_similar=10.0**log_ratio_s, ratio_different=10.0**log_ratio_d, phi_porous=phi_p,
+                    phi_compact=phi_compact, m_range=(10.0**m0, 10.0 ** (m0 + dm)), v_range=(10.0**v0, 10.0 ** (v0 + dv)))
     g = exact_panel(panel, p, s)
     _check_raster(g, p, s, 300)
     _check_sides(g, 1e-10)
@@ -137,6 +142,9 @@ def _check_sides(g, eps: float) -> None:
             inset = min(1e-7, 0.25 * length)
             for q in (a + inset * u, 0.5 * (a + c), c - inset * u):
                 pts.append(q), nrm.append((-u[1], u[0])), left.append(b.left.code), right.append(b.right.code)
+    if not pts:  # a window inside one region: no boundary
+        assert len(g.regions) == 1
+        return
     pts, nrm = np.array(pts), np.array(nrm)
     assert np.array_equal(key_at(g, *(pts + eps * nrm).T), left)
     assert np.array_equal(key_at(g, *(pts - eps * nrm).T), right)
