@@ -46,6 +46,7 @@ import dustmap  # noqa: E402
 
 from benchmarks import (  # noqa: E402
     accuracy,
+    bench_batch,
     bench_classify,
     bench_exact,
     bench_maps,
@@ -74,6 +75,8 @@ FULL = {
     "startup_repeats": 7,
     "batch_sizes": [1, 3, 10, 30, 100, 300, 1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000, 3_000_000, 10_000_000],
     "outcome_batch_max": 1_000_000,
+    "n_batch": 1_000_000,
+    "batch_repeats": 3,
     "acc": {
         "panels": None,  # all eight
         "raster": (64, 128, 256, 512, 1024, 2048, 4096),
@@ -96,6 +99,8 @@ QUICK = {
     "startup_repeats": 1,
     "batch_sizes": [1, 100, 10_000, 200_000],
     "outcome_batch_max": 10_000,
+    "n_batch": 50_000,
+    "batch_repeats": 1,
     "acc": {
         "panels": ("pP", "pC"),
         "raster": (32, 64, 128),
@@ -127,6 +132,7 @@ STEPS = (
     ("oracle", bench_classify.run_oracle),
     ("outcome", bench_outcome.run),
     ("memory", bench_memory.run),
+    ("batch_formats", bench_batch.run),
     ("panels", bench_maps.run_panels),
     ("map_all", bench_maps.run_map_all),
     ("startup", startup.run),
@@ -147,6 +153,10 @@ TARGETS = {
     "map_all_png": (3.0, "max", "s", "`dustmap map --all` to PNG, wall incl. start-up", lambda r: r["map_all"]["median_s"]),
     "exact_all_panels": (0.020, "max", "s", "exact geometry of all eight panels, with label anchors", lambda r: r["exact"]["all_seconds"]),
     "exact_boundary_error": (1e-9, "max", "dex", "exact geometry: worst boundary point vs the bisected reference", lambda r: r["exact"]["err_max_dex"]),
+    "batch_npz": (0.6, "min", "x", "CLI batch .npz output / library classify, same rows, start-up excluded", lambda r: r["batch_formats"]["formats"]["npz"]["ratio"]),
+    "batch_csv": (0.1, "min", "x", "CLI batch CSV output / library classify", lambda r: r["batch_formats"]["formats"]["csv"]["ratio"]),
+    "batch_csv_no_echo": (0.25, "min", "x", "CLI batch CSV output without the input echo / library classify", lambda r: r["batch_formats"]["formats"]["csv --no-echo"]["ratio"]),
+    "batch_jsonl": (0.1, "min", "x", "CLI batch JSON lines output / library classify", lambda r: r["batch_formats"]["formats"]["jsonl"]["ratio"]),
     "startup_ratio": (1.5, "max", "x", "CLI start-up / `python -c \"import numpy, click, yaml, rich\"` (worst case)", lambda r: r["startup"]["worst_ratio"]),
 }
 
