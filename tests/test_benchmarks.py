@@ -25,6 +25,10 @@ TARGETS = (
     "exact_all_panels",
     "exact_boundary_error",
     "startup_ratio",
+    "single_classify_vs_oracle",
+    "single_outcome_vs_oracle",
+    "default_params_overhead",
+    "pairs_vs_classify",
 )
 
 

@@ -28,6 +28,9 @@ __all__ = [
     "MODEL_MASS_RANGE",
     "MODEL_VELOCITY_RANGE",
     "in_model_domain",
+    "check_r_m",
+    "as_floats",
+    "scalar_path",
 ]
 
 
@@ -84,6 +87,26 @@ def _raise_bad(name, a, is_phi):
     )
 
 
+def _numeric(name: str, x) -> np.ndarray:
+    """``x`` as float64, if it holds real numbers (ints or floats); booleans, complex numbers,
+    dates, strings and objects are refused (a silent conversion would be wrong but plausible)."""
+    if isinstance(x, (bool, np.bool_)):
+        raise InputError(f"{name} must be a number, got a boolean")
+    try:
+        a = np.asarray(x)
+    except (TypeError, ValueError):  # ragged lists and the like
+        raise InputError(f"{name} must be numeric, got {_short(x)}") from None
+    if a.dtype.kind in "fiu":
+        return a.astype(np.float64, copy=False)
+    what = {"b": "booleans", "c": "complex numbers", "M": "dates", "m": "time differences", "U": "strings", "S": "bytes"}
+    raise InputError(f"{name} must be real numbers (int or float), got {what.get(a.dtype.kind, f'dtype {a.dtype}')}")
+
+
+def _short(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def validate_inputs(m1, m2, v, phi1, phi2):
     """Check and broadcast collision inputs; return float64 1-D-or-0-D arrays.
 
@@ -97,13 +120,7 @@ def validate_inputs(m1, m2, v, phi1, phi2):
         domain, but kept so that no intermediate overflows).
     """
     names = ("m1", "m2", "v", "phi1", "phi2")
-    arrs = []
-    for name, x in zip(names, (m1, m2, v, phi1, phi2)):
-        try:
-            a = np.asarray(x, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise InputError(f"{name} must be numeric, got {x!r}") from None
-        arrs.append(a)
+    arrs = [_numeric(name, x) for name, x in zip(names, (m1, m2, v, phi1, phi2))]
     try:
         arrs = np.broadcast_arrays(*arrs)
     except ValueError:
@@ -235,6 +252,60 @@ def _classify_chunk(mp, mt, v, phip, phit, p: Params, r_m):
     return ctype, label, alt, prob
 
 
+def _default_params() -> Params:
+    """The default parameter set, loaded once per process."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = load_params()
+    return _DEFAULT
+
+
+_DEFAULT: Params | None = None
+
+
+_SCALAR_TYPES = (np.floating, np.integer)
+_SCALAR = None
+
+
+def scalar_path():
+    """:mod:`dustmap.model.scalar`, imported on first use (it is not on the CLI's start-up path)."""
+    global _SCALAR
+    from . import scalar
+
+    _SCALAR = scalar
+    return scalar
+
+
+def as_floats(args):
+    """The inputs as Python floats if every one is a scalar (float, int, numpy scalar, 0-d array), else None."""
+    a, b, c, d, e = args
+    if type(a) is float and type(b) is float and type(c) is float and type(d) is float and type(e) is float:
+        return args
+    out = []
+    for x in args:
+        t = type(x)
+        if t is float:
+            out.append(x)
+        elif t is int or isinstance(x, _SCALAR_TYPES) or (t is np.ndarray and x.ndim == 0 and x.dtype.kind in "fiu"):
+            try:
+                out.append(float(x))
+            except OverflowError:
+                return None
+        else:
+            return None
+    return out
+
+
+def check_r_m(r_m) -> None:
+    """An ``r_m`` override must be a finite number >= 1."""
+    try:
+        ok = bool(np.isfinite(r_m) and r_m >= 1)
+    except TypeError:
+        ok = False
+    if not ok:
+        raise InputError(f"r_m must be a finite number >= 1, got {r_m!r}")
+
+
 def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | None = None) -> Classification:
     """Collision type and outcome(s) of collisions, vectorized.
 
@@ -254,15 +325,22 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     Returns
     -------
     Classification
+        Arrays of the broadcast input shape; for a single collision (every
+        input a scalar) numpy scalars, computed by the scalar path
+        (:mod:`dustmap.model.scalar`).
 
     Raises
     ------
     InputError
         For non-positive, non-finite or out-of-range input.
     """
-    p = load_params() if params is None else params
-    if r_m is not None and not (np.isfinite(r_m) and r_m >= 1):
-        raise InputError(f"r_m must be a finite number >= 1, got {r_m!r}")
+    p = _default_params() if params is None else params
+    if r_m is not None:
+        check_r_m(r_m)
+    one = as_floats((m1, m2, v, phi1, phi2))
+    if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
+        sc = _SCALAR or scalar_path()
+        return sc.classification_of(sc.classify_floats(*one, p, r_m), one[2], p)
     m1, m2, v, phi1, phi2 = validate_inputs(m1, m2, v, phi1, phi2)
     shape = m1.shape
     n = m1.size
@@ -299,3 +377,4 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         phit=r["phit"],
         v=v,
     )
+
