@@ -16,6 +16,7 @@ from dustmap.maps.planar import signed_distance
 from dustmap.maps.exact.curves import straight_pieces
 from dustmap.maps.exact.merge import ring_area
 from dustmap.model import physics as ph
+from dustmap.model.conditions import Flag
 from dustmap.model.panels import PANEL_RULES, PanelInputs, Rule
 from dustmap.model.params import load_params
 
@@ -259,9 +260,9 @@ def test_self_intersecting_polygon_pinch():
 
 
 def test_missing_threshold_is_detected(monkeypatch):
-    """A rule with a boundary that is no candidate curve (v m > const) raises GeometryError."""
-    orig = PANEL_RULES["pp"]
-    monkeypatch.setitem(PANEL_RULES, "pp", lambda c: [Rule(c.v * c.mp > 1e-6, "F1")] + orig(c))
+    """A rule with a boundary that is no candidate curve (a flag v m > const) raises GeometryError."""
+    monkeypatch.setattr(PanelInputs, "odd_flag", property(lambda c: c.v * c.mp > 1e-6), raising=False)
+    monkeypatch.setitem(PANEL_RULES, "pp", (Rule(Flag("odd_flag"), "F1"), *PANEL_RULES["pp"]))
     with pytest.raises(GeometryError, match="not uniform"):
         exact_panel("pp", P)
 

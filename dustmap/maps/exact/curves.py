@@ -26,10 +26,9 @@ Scalar parameters of unit ``g`` read by the rules are horizontal mass lines
 from __future__ import annotations
 
 import heapq
+import inspect
 import math
 from dataclasses import dataclass
-from functools import cached_property
-
 import numpy as np
 
 from ...model import physics as ph
@@ -74,8 +73,10 @@ class _RecordingInputs(PanelInputs):
 
 
 def _is_derived(name: str) -> bool:
-    """A (cached) property of PanelInputs: a quantity derived from the inputs."""
-    return isinstance(getattr(PanelInputs, name, None), (property, cached_property))
+    """A computed attribute of PanelInputs (a descriptor such as ``lazy`` or a property, not a method)."""
+    attr = inspect.getattr_static(PanelInputs, name, None)
+    return attr is not None and hasattr(type(attr), "__get__") and not inspect.isfunction(attr) \
+        and not isinstance(attr, (staticmethod, classmethod))
 
 
 @dataclass(frozen=True)
