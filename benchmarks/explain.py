@@ -135,7 +135,7 @@ def _exact_all_panels(res: dict) -> str:
     per = ex["panels"]
     return (
         f"{ex['all_seconds'] * 1e3:.1f} ms median ({ex['all_best_seconds'] * 1e3:.1f} ms best of {ex['all_repeats']}) for "
-        "all eight panels: discover the candidate curves (one 7 x 3 evaluation of the rules with recording inputs), "
+        "all eight panels: the candidate curves read from the rule tables' atoms, "
         "slab lines and crossings (a few vectorized evaluations of the thresholds), one vectorized classification of "
         f"all trapezoids (5 points each; {sum(d['n_trapezoids'] for d in per.values())} trapezoids over "
         f"{len(per)} panels of the accuracy study), the merge into polygons in pure Python, and the label anchors "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from functools import cached_property
 
@@ -180,7 +181,7 @@ def test_probability_rules():
 def test_pc_growth_switch_is_a_boundary_of_one_label():
     g = exact_panel("pc", P)
     b = [b for b in g.boundaries if {b.left.description, b.right.description} == {"S4 (green)", "S4 (yellow)"}]
-    assert len(b) == 1 and b[0].curves == ("f3_cutoff",)
+    assert len(b) == 1 and b[0].curves == ("v_f3_cutoff",)
     assert np.allclose(b[0].points[:, 0], ph.f3_cutoff_velocity(P), rtol=1e-15)
     names = g.region_names()
     assert sorted(names.values()) == ["B1", "S1", "S2", "S4 (green)", "S4 (yellow)"]
@@ -259,12 +260,25 @@ def test_self_intersecting_polygon_pinch():
     _raster_ok(g)
 
 
-def test_missing_threshold_is_detected(monkeypatch):
-    """A rule with a boundary that is no candidate curve (a flag v m > const) raises GeometryError."""
+def test_undrawable_and_missing_thresholds_are_detected(monkeypatch):
+    """A condition the geometry cannot draw raises; so does a threshold with a boundary off its curve."""
     monkeypatch.setattr(PanelInputs, "odd_flag", property(lambda c: c.v * c.mp > 1e-6), raising=False)
     monkeypatch.setitem(PANEL_RULES, "pp", (Rule(Flag("odd_flag"), "F1"), *PANEL_RULES["pp"]))
+    with pytest.raises(GeometryError, match="cannot draw the condition Flag"):
+        exact_panel("pp", P)
+    # a candidate the discovery missed (simulated: v_frag dropped) shows in the inset check
+    import dustmap.maps.exact.panel as panel_mod
+
+    monkeypatch.undo()
+    orig = panel_mod.discover
+    monkeypatch.setattr(panel_mod, "discover", lambda frame: _without(orig(frame), "v_frag"))
     with pytest.raises(GeometryError, match="not uniform"):
         exact_panel("pp", P)
+
+
+def _without(disc, name):
+    """A discovery that missed the constant velocity ``name``."""
+    return dataclasses.replace(disc, velocities=[v for v in disc.velocities if v != name])
 
 
 def test_straight_pieces_kink_and_sampling():

@@ -14,7 +14,7 @@ sampled by bisection to :data:`SAMPLE_TOL` (flagged ``sampled``).
 
 Algorithm (a vertical-slab / trapezoid decomposition, docs/maps.md Sect. 7):
 
-1. discover the candidate curves from what the rules read
+1. read the candidate curves from the atoms of the panel's rule conditions
    (:mod:`~dustmap.maps.exact.curves`);
 2. find the slab lines: mass limits, vertices, kinks, pairwise crossings
    polished to 1e-14 dex (:mod:`~dustmap.maps.exact.breakpoints`);

@@ -1,40 +1,39 @@
-"""The candidate curves of a panel: discovered from what its rules read, evaluated with the library's functions.
+"""The candidate curves of a panel: read from its rule table, evaluated with the library's functions.
 
-A boundary of a panel region can only lie on a quantity the panel's rules
-compare the velocity or the mass with.  :func:`discover` runs the rules once
-on a small grid with a recording :class:`~dustmap.model.panels.PanelInputs`
-subclass and a recording proxy of the :class:`~dustmap.model.params.Params`;
-:class:`CandidateCurves` then holds, as curves x = g(y) in the plane
+A boundary of a panel region can only lie where one of the panel's rule
+conditions changes.  The rules are data (:data:`dustmap.model.panels.PANEL_RULES`,
+written in the condition language of :mod:`dustmap.model.conditions`), so
+:func:`discover` reads every atom of the panel's conditions and of its growth
+exceptions (:data:`dustmap.model.panels.GROWTH_EXCEPTIONS`) and
+:class:`CandidateCurves` holds, as curves x = g(y) in the plane
 x = log10 v, y = log10 m:
 
-* the ``PanelInputs`` thresholds named ``v_*`` that were read (the Sect. 3
-  thresholds: Eqs. S1_threshold, S2_threshold, centrifugal,
-  S3_threshold_compact, S3_threshold_porous_2);
-* every scalar parameter read whose declared unit
-  (:data:`dustmap.model.parameters.PARAM_SPECS`) is ``cm s^-1``: a constant
-  velocity (Eqs. canonic_frag_threshold, 25ms, the 350 cm/s erosion onset,
-  the 200 cm/s Exp 4 limit);
-* the Eq. F3_mass_trans cut-off f3_a / f3_b when its coefficients were read
-  (the pc growth colour, D17);
-* the Exp 18 polygon edges when ``exp18_crossings`` was read (D18);
+* ``V <op> T.<name>``: the threshold ``PanelInputs.<name>`` as a function of
+  mass (Eqs. S1_threshold, S2_threshold, centrifugal, S3_threshold_compact,
+  S3_threshold_porous_2, the Eq. F3_mass_trans cut-off of the pc colour, D17);
+* ``V <op> P.<name>``: a constant velocity (Eqs. canonic_frag_threshold,
+  25ms, the 350 cm/s erosion onset, the 200 cm/s Exp 4 limit);
+* ``MP <op> P.<name>``: a horizontal mass line (the pP, pC and Exp 4 limits);
+* ``Flag("exp18_...")``: the Exp 18 polygon edges (D18);
 * the two velocity edges of the axes.
 
-Scalar parameters of unit ``g`` read by the rules are horizontal mass lines
-(the pP, pC and Exp 4 limits of Sect. 4).  Nothing is coded per panel.
+Nothing is coded per panel.  A condition the geometry cannot draw (a mass
+compared with a threshold, a flag other than the polygon's) raises
+:class:`~dustmap.maps.exact.GeometryError`.
 """
 
 from __future__ import annotations
 
 import heapq
-import inspect
 import math
 from dataclasses import dataclass
+
 import numpy as np
 
-from ...model import physics as ph
-from ...model.panels import PanelInputs, evaluate_panel, label_growth
-from ...model.parameters import PARAM_SPECS
+from ...model.conditions import Cmp, Flag, Ref
+from ...model.panels import GROWTH_EXCEPTIONS, PANEL_RULES
 from .frame import PanelFrame
+from .shapes import GeometryError
 
 __all__ = ["STRAIGHT_TOL", "SAMPLE_TOL", "MAX_PIECES", "Discovery", "discover", "CandidateCurves", "straight_pieces"]
 
@@ -46,98 +45,67 @@ STRAIGHT_TOL = 1e-12
 SAMPLE_TOL = 1e-7
 #: Largest number of pieces of one sampled curve.
 MAX_PIECES = 4096
-
-_VELOCITY_UNIT = "cm s^-1"
-_MASS_UNIT = "g"
-
-
-class _RecordingParams:
-    """Proxy of a Params that records which attributes are read."""
-
-    def __init__(self, p):
-        object.__setattr__(self, "_p", p)
-        object.__setattr__(self, "_seen", set())
-
-    def __getattr__(self, name):
-        self._seen.add(name)
-        return getattr(self._p, name)
-
-
-class _RecordingInputs(PanelInputs):
-    """PanelInputs that records which public attributes the rules read."""
-
-    def __getattribute__(self, name):
-        if name[0] != "_":
-            object.__getattribute__(self, "__dict__").setdefault("_seen_attrs", set()).add(name)
-        return super().__getattribute__(name)
-
-
-def _is_derived(name: str) -> bool:
-    """A computed attribute of PanelInputs (a descriptor such as ``lazy`` or a property, not a method)."""
-    attr = inspect.getattr_static(PanelInputs, name, None)
-    return attr is not None and hasattr(type(attr), "__get__") and not inspect.isfunction(attr) \
-        and not isinstance(attr, (staticmethod, classmethod))
+#: Flags of the rules that the Exp 18 polygon decides (D18).
+POLYGON_FLAGS = ("exp18_inside", "exp18_below")
 
 
 @dataclass(frozen=True)
 class Discovery:
-    """What a panel's rules read (see :func:`discover`).
+    """What a panel's conditions compare (see :func:`discover`).
 
     Attributes
     ----------
     thresholds : list of str
-        ``PanelInputs`` properties named ``v_*`` that were computed.
+        ``PanelInputs`` thresholds compared with the velocity.
+    velocities, masses : list of str
+        Parameters compared with the velocity / with the projectile mass.
     probabilities : list of str
-        ``PanelInputs`` properties named ``p_*`` (``p_stick_pP``).
-    params_read : set of str
-        Parameter names read.
+        ``PanelInputs`` attributes that give a rule's probability (``p_stick_pP``).
     polygon : bool
-        Whether the Exp 18 polygon test (``exp18_crossings``) was used.
+        Whether a rule uses the Exp 18 polygon flags.
     y : ndarray
-        The 7 log10 masses of the discovery grid.
+        7 log10 masses over the panel.
     values : dict
         log10 of every threshold at those masses.
     """
 
     thresholds: list
+    velocities: list
+    masses: list
     probabilities: list
-    params_read: set
     polygon: bool
     y: np.ndarray
     values: dict
 
 
+def _atoms(panel: str) -> list:
+    """Every atom of the panel's rule conditions and growth exceptions."""
+    conds = [r.when for r in PANEL_RULES[panel]] + [c for t, _, c, _ in GROWTH_EXCEPTIONS if t == panel]
+    return [a for c in conds for a in c.atoms]
+
+
 def discover(frame: PanelFrame) -> Discovery:
-    """Run the panel's rules and growth colours once on a 7 x 3 grid, recording what they read."""
-    rec = _RecordingParams(frame.params)
-    y = np.linspace(frame.ly[0], frame.ly[1], 7)[:, None]
-    x = np.linspace(frame.lx[0], frame.lx[1], 3)[None, :]
-    m, v = 10.0**y, 10.0**x
-    c = _RecordingInputs(m, m * frame.ratio, v, frame.phi_p, frame.phi_t, rec, m_mu_s1=m)
-    lab, alt, _ = evaluate_panel(frame.panel, c)
-    label_growth(np.stack([lab, np.where(alt >= 0, alt, lab)]), frame.ctype, v, rec)
-    derived = {a for a in c.__dict__.get("_seen_attrs", set()) if _is_derived(a)}
-    thresholds = sorted(a for a in derived if a.startswith("v_"))
-    values = {a: np.log10(np.broadcast_to(np.asarray(getattr(c, a), dtype=float), y.shape)[:, 0]) for a in thresholds}
-    return Discovery(
-        thresholds=thresholds,
-        probabilities=sorted(a for a in derived if a.startswith("p_")),
-        params_read=set(rec._seen),
-        polygon="exp18_crossings" in derived,
-        y=y[:, 0],
-        values=values,
-    )
+    """Sort the atoms of a panel's conditions into thresholds, constant velocities, mass lines and the polygon."""
+    thresholds, velocities, masses, polygon = set(), set(), set(), False
+    for a in _atoms(frame.panel):
+        if isinstance(a, Flag) and a.name in POLYGON_FLAGS:
+            polygon = True
+        elif isinstance(a, Cmp) and a.lhs.name == "v":
+            (thresholds if a.rhs.kind == "threshold" else velocities).add(a.rhs.name)
+        elif isinstance(a, Cmp) and a.lhs.name == "mp" and a.rhs.kind == "param":
+            masses.add(a.rhs.name)
+        else:
+            raise GeometryError(f"{frame.panel}: the exact geometry cannot draw the condition {a!r}")
+    probs = {r.p.name for r in PANEL_RULES[frame.panel] if isinstance(r.p, Ref) and r.p.kind == "threshold"}
+    y = np.linspace(frame.ly[0], frame.ly[1], 7)
+    c = frame.inputs(10.0**y, 1.0)
+    values = {a: np.log10(np.broadcast_to(np.asarray(getattr(c, a), dtype=float), y.shape)) for a in sorted(thresholds)}
+    return Discovery(sorted(thresholds), sorted(velocities), sorted(masses), sorted(probs), polygon, y, values)
 
 
-def _scalar_params(p, names, unit: str) -> list[tuple[str, float]]:
-    """(name, log10 value) of the float parameters among ``names`` declared in ``unit``."""
-    out = []
-    for name in sorted(names):
-        spec = PARAM_SPECS.get(name)
-        value = getattr(p, name, None)
-        if spec is not None and spec.unit == unit and spec.kind == "float" and isinstance(value, float):
-            out.append((name, math.log10(value)))
-    return out
+def _scalar_params(p, names) -> list[tuple[str, float]]:
+    """(name, log10 value) of the parameters ``names``."""
+    return [(name, math.log10(float(getattr(p, name)))) for name in names]
 
 
 class CandidateCurves:
@@ -171,8 +139,7 @@ class CandidateCurves:
         for name, xv in (("v_min", frame.lx[0]), ("v_max", frame.lx[1])):
             self._add(name, "frame", 0, xv)
         self._add_constant_velocities()
-        p = frame.params
-        self.mass_lines += [(yv, name) for name, yv in _scalar_params(p, disc.params_read, _MASS_UNIT)]
+        self.mass_lines += [(yv, name) for name, yv in _scalar_params(frame.params, disc.masses)]
         if disc.polygon:
             self._add_polygon()
         for attr in disc.thresholds:
@@ -194,13 +161,7 @@ class CandidateCurves:
         self.aliases.append([])
 
     def _add_constant_velocities(self) -> None:
-        p, seen = self.frame.params, self.discovery.params_read
-        found = _scalar_params(p, seen, _VELOCITY_UNIT)
-        if "f3_a" in seen or "f3_b" in seen:
-            cut = float(ph.f3_cutoff_velocity(p))
-            if cut > 0:
-                found.append(("f3_cutoff", math.log10(cut)))
-        for name, xv in found:
+        for name, xv in _scalar_params(self.frame.params, self.discovery.velocities):
             same = [i for i, xo in enumerate(self.const) if xo is not None and xo == xv]
             if same:  # the same value as an earlier curve (or an axis edge): an alias
                 self.aliases[same[0]].append(name)

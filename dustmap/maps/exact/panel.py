@@ -1,7 +1,7 @@
 """The exact geometry of a Fig. 11 panel: :func:`exact_panel` (and :func:`exact_all`).
 
 Steps (all in the plane x = log10 v, y = log10 m; see the package docstring):
-discover the candidate curves (:mod:`~dustmap.maps.exact.curves`), find the
+read the candidate curves from the rules (:mod:`~dustmap.maps.exact.curves`), find the
 slab lines (:mod:`~dustmap.maps.exact.breakpoints`), classify the
 trapezoids between neighbouring curves (:mod:`~dustmap.maps.exact.trapezoids`),
 merge them into regions, boundaries and axes pieces

@@ -247,7 +247,7 @@ class CurveInfo:
     name : str
         ``"v_s1"``, ``"v_s2"``, ``"v_cent"``, ``"v_s3_porous"``, ... (a
         ``PanelInputs`` threshold), a parameter name (a constant velocity or
-        mass), ``"f3_cutoff"``, ``"exp18_edge_<i>"``, ``"v_min"`` / ``"v_max"``.
+        mass), ``"exp18_edge_<i>"``, ``"v_min"`` / ``"v_max"``.
     aliases : tuple of str
         Other candidates with the identical curve (two parameters of equal value).
     kind : str
