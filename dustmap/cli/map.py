@@ -181,6 +181,29 @@ def _check_options(panel, all_panels, resolution: int, dpi: float, drawing: Draw
         raise click.ClickException(f"--resolution must be <= {MAX_RESOLUTION}, got {resolution}")
     if not (MIN_DPI <= dpi <= MAX_DPI):
         raise click.ClickException(f"--dpi must lie in [{MIN_DPI}, {MAX_DPI}], got {dpi:g}")
+    if drawing.raster:
+        _check_raster_memory(resolution, 1 if panel is not None else 8)
+
+
+#: Memory a --raster map may take (docs/maps.md): beyond it the command refuses rather than swapping.
+RASTER_MEMORY_BUDGET = 4 << 30
+#: Peak bytes per pixel of a --raster map: 13 per kept panel (label, alt, growth, alt growth,
+#: probability, stripes) plus ~60 of drawing temporaries of the panel being drawn
+#: (measured: 1 panel at 3000 px peaks at 0.72 GB, all eight at 2000 px at 0.62 GB).
+_BYTES_PER_PIXEL = {"panel": 13, "drawing": 60}
+
+
+def _check_raster_memory(resolution: int, panels: int) -> None:
+    """Refuse a --raster map whose estimated peak memory exceeds :data:`RASTER_MEMORY_BUDGET`."""
+    per_px = _BYTES_PER_PIXEL["panel"] * panels + _BYTES_PER_PIXEL["drawing"]
+    need = resolution * resolution * per_px
+    if need > RASTER_MEMORY_BUDGET:
+        most = int((RASTER_MEMORY_BUDGET / per_px) ** 0.5)
+        what = "--all --raster" if panels > 1 else "--raster"
+        raise click.ClickException(
+            f"--resolution {resolution} with {what} needs about {need / 2**30:.1f} GiB, more than the "
+            f"{RASTER_MEMORY_BUDGET >> 30} GiB budget (docs/maps.md); use --resolution {most} or less"
+        )
 
 
 def _settings(params, r_m, **held) -> MapSettings:

@@ -165,3 +165,15 @@ def test_cli_import_and_map_help_do_not_import_matplotlib():
         [sys.executable, "-c", code], check=True, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)},
         stdout=subprocess.DEVNULL,
     )
+
+
+def test_raster_memory_budget(tmp_path):
+    """Issue 12: `map --all --resolution 10000` took 13 GB; a --raster map beyond the 4 GiB budget is refused."""
+    for args, most in ((["--all", "--raster", "--resolution", "10000"], "5117"), (["--panel", "pp", "--raster", "--resolution", "8000"], "7670")):
+        r = run([*args, "-o", str(tmp_path / "x.png")], tmp_path)
+        assert r.exit_code == 1 and r.output.count("\n") == 1
+        assert r.output.startswith("Error: --resolution") and f"use --resolution {most} or less" in r.output
+    assert list(tmp_path.iterdir()) == []
+    # the exact maps have no resolution: accepted (and cheap)
+    r = run(["--panel", "pp", "--resolution", "10000", "-o", str(tmp_path / "e.png"), "--dpi", "40"], tmp_path)
+    assert r.exit_code == 0, r.output
