@@ -37,28 +37,33 @@ def collision_command(name: str):
     return wrap
 
 
-def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet):
+def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet, with_support):
     """Check the options of a collision command; run a batch, or return (values, params) of one collision."""
     from .common import effective_params, parse_values
 
     parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
     if jsonl and fmt not in (None, "json"):
         raise OneLineUsageError(f"--jsonl conflicts with --format {fmt}")
-    check_batch_options(input_path, output, chunk_size, no_echo)
+    check_batch_options(input_path, output, chunk_size, no_echo, with_support)
     if input_path is not None and parsed is not None:
         raise OneLineUsageError("give either M1 M2 V PHI1 PHI2 or --input FILE, not both")
     if input_path is not None and fmt == "table":
         raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
     params = effective_params(params_path, set_items, r_m)
     if input_path is not None:
-        run_batch(kind, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m)
+        run_batch(kind, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m, with_support)
         return None
     return parsed, params
 
 
 def batch_options(f):
-    """``--input``, ``--output``, ``--chunk-size``, ``--no-echo`` and ``--quiet``."""
+    """``--input``, ``--output``, ``--chunk-size``, ``--no-echo``, ``--support`` and ``--quiet``."""
     f = click.option("-q", "--quiet", is_flag=True, help="No progress bar (it is shown on a terminal for multi-chunk runs only).")(f)
+    f = click.option(
+        "--support", "with_support", is_flag=True,
+        help="Batch: add the distance to the nearest Table 1 experiment of each collision's panel "
+        "(columns support_experiment, support_distance_dex; JSON: \"support\"). One collision always has it.",
+    )(f)
     f = click.option(
         "--no-echo",
         "no_echo",
@@ -80,10 +85,10 @@ def batch_options(f):
     return f
 
 
-def check_batch_options(input_path, output, chunk_size, no_echo) -> None:
+def check_batch_options(input_path, output, chunk_size, no_echo, with_support=False) -> None:
     """Options that need ``--input`` without it are usage errors."""
     if input_path is None:
-        for given, name in ((output, "--output"), (chunk_size, "--chunk-size"), (no_echo or None, "--no-echo")):
+        for given, name in ((output, "--output"), (chunk_size, "--chunk-size"), (no_echo or None, "--no-echo"), (with_support or None, "--support")):
             if given is not None:
                 raise OneLineUsageError(f"{name} needs --input FILE (a batch)")
 
@@ -131,7 +136,7 @@ class _Progress:
             self.bar.stop()
 
 
-def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m) -> None:
+def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m, with_support=False) -> None:
     """Evaluate a batch file with ``classify`` or ``outcome`` (``kind``) and write the result."""
     from ..io import batch, writers
     from ..model.classify import classify
@@ -143,7 +148,7 @@ def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_e
         out_fmt = writers.output_format(output, fmt, jsonl)
         reader = batch.open_reader(input_path, chunk_size or batch.DEFAULT_CHUNK, stdin=sys.stdin)
         capacity = reader.capacity() if out_fmt == "npz" else None
-        spec = writers.BatchSpec(kind, params, echo=not no_echo)
+        spec = writers.BatchSpec(kind, params, echo=not no_echo, support=with_support)
         progress = _Progress(reader, not quiet and stderr_isatty(), "classifying" if kind == "classify" else "computing outcomes")
         fn = classify if kind == "classify" else outcome
         try:

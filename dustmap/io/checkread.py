@@ -56,20 +56,20 @@ def _add(report: CheckReport, row: int, fields, max_report: int) -> None:
 # --------------------------------------------------------------------------
 # JSON records
 # --------------------------------------------------------------------------
-def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None]) -> list[str]:
-    """The JSON text of the records of ``result`` as dustmap writes them (with ``meta`` and ``rows``)."""
+def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None], support: bool) -> list[str]:
+    """The JSON text of the records of ``result`` as dustmap writes them (with ``meta``, ``rows``, ``"support"``)."""
     if kind == "classify" and all(r is not None for r in rows) and rows == list(range(rows[0], rows[0] + len(rows))):
         from .jsonlines import classification_lines
 
-        return classification_lines(result, rows[0], json.dumps(meta, allow_nan=False))
+        return classification_lines(result, rows[0], json.dumps(meta, allow_nan=False), support=support)
     from .records import classification_record, outcome_record
 
     out = []
     for i, row in enumerate(rows):
         if kind == "classify":
-            rec = classification_record(result, i, meta, row)
+            rec = classification_record(result, i, meta, row, support=support)
         else:
-            rec = outcome_record(result, params, i, meta, row)
+            rec = outcome_record(result, params, i, meta, row, support=support)
         out.append(json.dumps(rec, allow_nan=False))
     return out
 
@@ -128,8 +128,9 @@ def _check_json_lines(path, params, rtol, chunk_rows, max_report) -> CheckReport
                 raise CheckError(f"{path}: not a dustmap JSON output") from None
             report = _start_report(path, head, params, "json")
             meta = {k: head[k] for k in ("schema", "dustmap", "params")}
+            support = "support" in head  # --support (batch) or a single collision
         rows, arrays = _parse_inputs(lines)
-        now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, meta, rows)
+        now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, meta, rows, support)
         for k, (a, b) in enumerate(zip(lines, now)):
             number += 1
             if a != b:
@@ -165,7 +166,7 @@ def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     report = _start_report(path, records[0], params, "json")
     lines = [json.dumps(r) for r in records]
     rows, arrays = _parse_inputs(lines)
-    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, report.stored_meta, rows)
+    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, report.stored_meta, rows, "support" in records[0])
     for k, (rec, b) in enumerate(zip(records, now)):
         _add(report, rows[k] if rows[k] is not None else k + 1, compare_values(rec, json.loads(b), rtol), max_report)
     report.records = len(records)
@@ -175,13 +176,15 @@ def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
 # --------------------------------------------------------------------------
 # tables: CSV and .npz
 # --------------------------------------------------------------------------
-def _table_spec(path, meta, params, fmt):
+def _table_spec(path, meta, params, fmt, names):
+    from .columns import SUPPORT_COLUMNS
     from .writers import BatchSpec
 
     report = _start_report(path, meta, params, fmt)
     if not report.kind.endswith("-table"):
         raise CheckError(f"{path}: schema {meta['schema']} is not a table")
-    return report, BatchSpec(report.kind[: -len("-table")], report.params)
+    support = all(name in names for name in SUPPORT_COLUMNS)  # written with --support
+    return report, BatchSpec(report.kind[: -len("-table")], report.params, support=support)
 
 
 def _check_header(path, names, spec) -> None:
@@ -199,9 +202,10 @@ def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
         meta = read_csv_meta(fh.readline().rstrip("\r\n"))
         if meta is None:
             raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
-        report, spec = _table_spec(path, meta, params, "csv")
         reader = csv.reader(fh)
-        _check_header(path, next(reader, []), spec)
+        header = next(reader, [])
+        report, spec = _table_spec(path, meta, params, "csv", header)
+        _check_header(path, header, spec)
         while True:
             rows = [r for _, r in zip(range(chunk_rows), reader) if r]
             if not rows:
@@ -229,7 +233,7 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     meta, files = _npz_meta(path)
     if meta is None:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
-    report, spec = _table_spec(path, meta, params, "npz")
+    report, spec = _table_spec(path, meta, params, "npz", files)
     _check_header(path, [f for f in files if f in spec.names or f in INPUT_COLUMNS], spec)
     try:
         for arrays in NpzReader(str(path), chunk_rows, names=spec.names).arrays():

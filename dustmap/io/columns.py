@@ -27,6 +27,8 @@ __all__ = [
     "CLASSIFY_COLUMNS",
     "PRODUCT_FIELDS",
     "OUTCOME_COLUMNS",
+    "SUPPORT_COLUMNS",
+    "support_columns",
     "LEGENDS",
     "classify_columns",
     "outcome_columns",
@@ -68,6 +70,9 @@ PRODUCT_FIELDS: tuple[str, ...] = (
 OUTCOME_COLUMNS: tuple[str, ...] = CLASSIFY_COLUMNS + tuple(
     f"{b}_{f}" for b in ("label", "alt", "breakup") for f in PRODUCT_FIELDS
 )
+#: Columns added by ``--support``: the nearest Table 1 experiment of the collision's panel
+#: (0: the panel has none) and the distance to it in dex (inf without one), :mod:`dustmap.maps.support`.
+SUPPORT_COLUMNS: tuple[str, ...] = ("support_experiment", "support_distance_dex")
 #: legend of each code column (code -1 is the last entry, "").
 LEGENDS: dict[str, tuple[str, ...]] = {
     "type": TYPES + ("",),
@@ -121,6 +126,14 @@ def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
         Column("in_model_domain", np.ravel(in_model_domain(c.mp, c.mt, c.v))),
     ]
     return cols
+
+
+def support_columns(c) -> list[Column]:
+    """The ``--support`` columns of a classified chunk."""
+    from ..maps.support import support
+
+    s = support(np.ravel(c.ctype), np.ravel(c.mp), np.ravel(c.v))
+    return [Column("support_experiment", np.ravel(s.experiment).astype(float)), Column("support_distance_dex", np.ravel(s.distance_dex))]
 
 
 def _product_columns(prefix: str, prod) -> list[Column]:

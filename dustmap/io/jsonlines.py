@@ -35,7 +35,21 @@ def _outcome_texts(c) -> list[str]:
     return np.array(texts, dtype=object)[inv.ravel()].tolist()
 
 
-def classification_lines(c, start_row: int | None = None, meta_text: str | None = None, echo: bool = True) -> list[str]:
+def support_texts(c) -> list[str]:
+    """The JSON text of each row's ``"support"`` entry (as :func:`dustmap.maps.support.support_record`)."""
+    from ..maps.support import support
+
+    s = support(np.ravel(c.ctype), np.ravel(c.mp), np.ravel(c.v))
+    panel = code_texts(np.ravel(c.ctype), tuple(f'{{"panel": "{t}", ' for t in TYPES))
+    found = np.ravel(s.experiment) > 0
+    exp = np.where(found, np.array(int_texts(np.ravel(s.experiment)), dtype=object), "null").tolist()
+    dist = np.where(found, np.array(float_texts(np.where(found, np.ravel(s.distance_dex), 0.0)), dtype=object), "null").tolist()
+    return ["".join(t) for t in zip(panel, ['"experiment": '] * len(exp), exp, [', "distance_dex": '] * len(exp), dist, ["}"] * len(exp))]
+
+
+def classification_lines(
+    c, start_row: int | None = None, meta_text: str | None = None, echo: bool = True, support: bool = False
+) -> list[str]:
     """One JSON object per collision of a 1-D Classification ``c`` (without newlines).
 
     Parameters
@@ -48,6 +62,8 @@ def classification_lines(c, start_row: int | None = None, meta_text: str | None 
     echo : bool
         False leaves out the echoed collision (``v``, ``input``,
         ``projectile``, ``target``): ``dustmap classify --no-echo``.
+    support : bool
+        Add the ``"support"`` entry (``--support``).
     """
     n = int(np.size(c.ctype))
     cols = []
@@ -63,6 +79,8 @@ def classification_lines(c, start_row: int | None = None, meta_text: str | None 
     else:
         cols += [[', "first_is_projectile": '] * n, bool_texts(first)]
     cols += [[', "in_model_domain": '] * n, bool_texts(np.ravel(in_model_domain(c.mp, c.mt, c.v)))]
+    if support:  # where the records put it: before the outcomes
+        cols += [[', "support": '] * n, support_texts(c)]
     cols += [[', "outcomes": '] * n, _outcome_texts(c), ["}"] * n]
     return list(map("".join, zip(*cols)))
 

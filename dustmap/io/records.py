@@ -130,13 +130,15 @@ def _entry(o: dict, c, i: int) -> dict[str, Any]:
     return e
 
 
-def classification_records(c, start_row: int | None = None, meta: dict | None = None, echo: bool = True) -> Iterable[dict[str, Any]]:
+def classification_records(
+    c, start_row: int | None = None, meta: dict | None = None, echo: bool = True, support: bool = False
+) -> Iterable[dict[str, Any]]:
     """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key.
 
     Batch records: no ``"support"`` entry (the batch outputs add it as columns).
     """
     for i in range(len(c)):
-        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo, support=False)
+        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo, support=support)
 
 
 def products_list(prod, i: int, label: str, variant: str | None, breakup_is_target: bool) -> list[dict[str, Any]]:

@@ -28,7 +28,16 @@ import numpy as np
 
 from .atomic import AtomicOutput
 from .batch import BatchInputError, Chunk
-from .columns import CLASSIFY_COLUMNS, INPUT_COLUMNS, OUTCOME_COLUMNS, LEGENDS, classify_columns, outcome_columns
+from .columns import (
+    CLASSIFY_COLUMNS,
+    INPUT_COLUMNS,
+    LEGENDS,
+    OUTCOME_COLUMNS,
+    SUPPORT_COLUMNS,
+    classify_columns,
+    outcome_columns,
+    support_columns,
+)
 from .meta import CSV_META_PREFIX, meta, meta_json
 from .npzstream import NpzStream
 from .textfmt import bool_texts, code_texts, float_texts
@@ -43,32 +52,37 @@ class BatchSpec:
     kind: str
     params: object
     echo: bool = True
+    support: bool = False
 
     @property
     def names(self) -> tuple[str, ...]:
         """The output columns, in order."""
         cols = CLASSIFY_COLUMNS if self.kind == "classify" else OUTCOME_COLUMNS
-        return (INPUT_COLUMNS if self.echo else ()) + cols
+        return (INPUT_COLUMNS if self.echo else ()) + cols + (SUPPORT_COLUMNS if self.support else ())
 
     def meta(self, table: bool) -> dict:
         return meta(f"{self.kind}-table" if table else self.kind, self.params)
 
     def columns(self, chunk: Chunk, result):
         if self.kind == "classify":
-            return classify_columns(chunk, result, self.echo)
-        return outcome_columns(chunk, result, self.echo)
+            cols = classify_columns(chunk, result, self.echo)
+        else:
+            cols = outcome_columns(chunk, result, self.echo)
+        if self.support:
+            cols += support_columns(result if self.kind == "classify" else result.classification)
+        return cols
 
     def json_lines(self, chunk: Chunk, result) -> list[str]:
         """The JSON text of each row's record (with the meta keys and the row number)."""
         if self.kind == "classify":
             from .jsonlines import classification_lines
 
-            return classification_lines(result, chunk.start, meta_json(self.kind, self.params), self.echo)
+            return classification_lines(result, chunk.start, meta_json(self.kind, self.params), self.echo, self.support)
         from .records import outcome_record
 
         m = self.meta(table=False)
         return [
-            json.dumps(outcome_record(result, self.params, i, m, chunk.start + i, self.echo), allow_nan=False)
+            json.dumps(outcome_record(result, self.params, i, m, chunk.start + i, self.echo, self.support), allow_nan=False)
             for i in range(len(chunk))
         ]
 

@@ -36,9 +36,10 @@ def src(tmp_path):
 
 @pytest.mark.parametrize("cmd", ["classify", "outcome"])
 @pytest.mark.parametrize("suffix", [".json", ".jsonl", ".csv", ".npz"])
-def test_every_format_checks_clean(src, tmp_path, cmd, suffix):
+@pytest.mark.parametrize("extra", [[], ["--support"]])
+def test_every_format_checks_clean(src, tmp_path, cmd, suffix, extra):
     out = tmp_path / f"out{suffix}"
-    assert run(cmd, "--input", src, "-o", out).exit_code == 0
+    assert run(cmd, "--input", src, "-o", out, *extra).exit_code == 0
     r = run("check", out)
     assert r.exit_code == 0, r.output
     assert r.output.strip().endswith("parameter set guettler2010)") and "11 records checked, all agree" in r.output

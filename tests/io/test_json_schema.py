@@ -54,17 +54,17 @@ def test_single_collision_json(validators, cmd, schema):
 
 
 @pytest.mark.parametrize("cmd,schema", [("classify", "dustmap-classify/1"), ("outcome", "dustmap-outcome/1")])
-@pytest.mark.parametrize("echo", [True, False])
-def test_batch_json_and_jsonl(validators, tmp_path, cmd, schema, echo):
+@pytest.mark.parametrize("echo,support", [(True, False), (False, False), (True, True)])
+def test_batch_json_and_jsonl(validators, tmp_path, cmd, schema, echo, support):
     src = tmp_path / "in.csv"
     src.write_text("m1,m2,v,phi1,phi2\n" + "".join(",".join(map(str, c)) + "\n" for c in CASES))
-    extra = [] if echo else ["--no-echo"]
+    extra = ([] if echo else ["--no-echo"]) + (["--support"] if support else [])
     recs = json.loads(run(cmd, "--input", src, "--format", "json", *extra))
     lines = [json.loads(x) for x in run(cmd, "--input", src, "--jsonl", *extra).splitlines()]
     assert recs == lines and [r["row"] for r in recs] == list(range(1, len(CASES) + 1))
     for rec in recs:
         _valid(validators, rec, schema)
-        assert ("input" in rec) == echo
+        assert ("input" in rec) == echo and ("support" in rec) == support
 
 
 def test_schema_rejects_a_broken_record(validators):

@@ -33,14 +33,17 @@ def sample(n, seed):
     return m1, m2, v, phi[0], phi[1]
 
 
-@pytest.mark.parametrize("echo", [True, False])
-def test_json_lines_are_json_dumps_of_the_records_byte_for_byte(params, echo):
+@pytest.mark.parametrize("echo,support", [(True, False), (False, False), (True, True), (False, True)])
+def test_json_lines_are_json_dumps_of_the_records_byte_for_byte(params, echo, support):
     arrays = sample(20_000, 1)
     c = dustmap.classify(*arrays, params)
     assert {o["label"] for i in range(0, 20_000, 97) for o in c.outcomes(i)} >= {"S1", "S2", "B1", "F1", "F2"}
-    fast = classification_lines(c, 7, meta_json("classify", params), echo)
-    slow = [json.dumps(r, allow_nan=False) for r in classification_records(c, 7, meta("classify", params), echo)]
+    fast = classification_lines(c, 7, meta_json("classify", params), echo, support)
+    slow = [json.dumps(r, allow_nan=False) for r in classification_records(c, 7, meta("classify", params), echo, support)]
     assert fast == slow
+    if support:
+        recs = [json.loads(x) for x in fast]
+        assert {r["support"]["experiment"] is None for r in recs} == {True, False}  # cc has no box: null
     assert classification_lines(c)[:50] == [json.dumps(r) for r in classification_records(c)][:50]
 
 
