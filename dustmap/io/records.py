@@ -12,6 +12,9 @@ renamed.  Per collision::
      "input": {"m1": ..., "m2": ..., "v": ..., "phi1": ..., "phi2": ...},
      "projectile": {"body": 1, "mass": ..., "phi": ...},
      "target": {"body": 2, "mass": ..., "phi": ...},
+     "in_model_domain": true,
+     # single-collision records only (docs/maps.md Sect. 9):
+     "support": {"panel": "pC", "experiment": 17, "distance_dex": 0.0},
      "outcomes": [{"label": "S4", "probability": 1.0, "growth": "green",
                    "variant": null, "description": "...",
                    # outcome records only:
@@ -87,12 +90,31 @@ def outcome_entries(c, i: int) -> list[dict[str, Any]]:
     return [_entry(o, c, i) for o in c.outcomes(i)]
 
 
-def classification_record(c, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True) -> dict[str, Any]:
+def _support(c, i: int) -> dict[str, Any]:
+    """Distance to the nearest Table 1 box of the collision's panel (:mod:`dustmap.maps.support`, loaded lazily)."""
+    from ..maps.support import support_record
+
+    return support_record(TYPES[int(c.ctype[i])], _f(c.mp[i]), _f(c.v[i]))
+
+
+def _add_support(rec: dict[str, Any], c, i: int, support: bool | None, row: int | None) -> None:
+    """The ``"support"`` entry: by default in a single-collision record (no row), not in batch records."""
+    if support or (support is None and row is None):
+        rec["support"] = _support(c, i)
+
+
+def classification_record(
+    c, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True, support: bool | None = None
+) -> dict[str, Any]:
     """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Classification` (no products).
 
     ``meta`` (:func:`dustmap.io.meta.meta`) and ``row`` lead the record when given.
+    ``support`` adds the distance to the nearest experiment box
+    (:func:`dustmap.maps.support.support`); default: only when ``row`` is None
+    (a single collision; batch outputs get it as columns).
     """
     rec = _base_record(c, i, echo)
+    _add_support(rec, c, i, support, row)
     rec["outcomes"] = outcome_entries(c, i)
     return _with(meta, row, rec)
 
@@ -108,10 +130,15 @@ def _entry(o: dict, c, i: int) -> dict[str, Any]:
     return e
 
 
-def classification_records(c, start_row: int | None = None, meta: dict | None = None, echo: bool = True) -> Iterable[dict[str, Any]]:
-    """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key."""
+def classification_records(
+    c, start_row: int | None = None, meta: dict | None = None, echo: bool = True, support: bool = False
+) -> Iterable[dict[str, Any]]:
+    """Records of every collision of a 1-D Classification; ``start_row`` adds a 1-based ``"row"`` key.
+
+    Batch records: no ``"support"`` entry (the batch outputs add it as columns).
+    """
     for i in range(len(c)):
-        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo)
+        yield classification_record(c, i, meta, None if start_row is None else start_row + i, echo, support=support)
 
 
 def products_list(prod, i: int, label: str, variant: str | None, breakup_is_target: bool) -> list[dict[str, Any]]:
@@ -146,10 +173,16 @@ def products_list(prod, i: int, label: str, variant: str | None, breakup_is_targ
     return out
 
 
-def outcome_record(o, params, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True) -> dict[str, Any]:
-    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Outcome`, with products and equations."""
+def outcome_record(
+    o, params, i: int = 0, meta: dict | None = None, row: int | None = None, echo: bool = True, support: bool | None = None
+) -> dict[str, Any]:
+    """JSON-able dict of collision ``i`` of a 1-D :class:`~dustmap.Outcome`, with products and equations.
+
+    ``support`` as :func:`classification_record`.
+    """
     c = o.classification
     rec = _base_record(c, i, echo)
+    _add_support(rec, c, i, support, row)
     primary_label = LABELS[int(c.label[i])]
     brk_target = bool(c.breakup_is_target[i])
     outs = []
