@@ -24,6 +24,7 @@ import click
 
 from ..maps.settings import MAX_RESOLUTION, PANEL_ORDER, MapSettings
 from .common import CONTEXT, Command, OneLineUsageError, params_options, resolve_params
+from .overlay import draw_overlay_on, load_overlay, overlay_options
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 MAX_DPI = 1200
@@ -37,6 +38,7 @@ class Drawing(NamedTuple):
     raster: bool = False
     support: bool = False
     types: bool = False
+    overlay: object = None  # a LoadedOverlay of --overlay FILE (dustmap.cli.overlay), or None
 
 
 def _default_output(panel: str | None, types: bool = False) -> str:
@@ -120,8 +122,9 @@ def _check_output(path_text: str, formats: dict | None = None):
     help="With --panel: also write the exact regions and boundaries as JSON (schema dustmap-boundaries/1, docs/maps.md).",
 )
 @click.option("--dpi", type=float, default=200.0, show_default=True, help=f"Dots per inch of the output ({MIN_DPI} ... {MAX_DPI}; of the PNG, or of the --raster image in a PDF/SVG).")
+@overlay_options
 def map_command(panel, all_panels, types, output, params_path, set_items, r_m, no_experiments, support, raster,
-                boundaries_path, dpi, **held) -> None:
+                boundaries_path, dpi, overlay_path, radius, mass_weighted, overlay_bins, **held) -> None:
     """Draw the regime maps of Fig. 11 (Güttler et al. 2010), or Fig. 10 with --types.
 
     Projectile mass (1e-12..1e2 g) against collision velocity (1e-4..1e4
@@ -137,11 +140,14 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
       dustmap map --panel pC -o pC.pdf --boundaries pC.json
       dustmap map --all --support
       dustmap map --types -o fig10.pdf
+      dustmap map --all --overlay data0012.hdf5 --radius 1 --mass-weighted
     """
     drawing = Drawing(raster=raster, support=support, types=types)
-    _check_options(panel, all_panels, held["resolution"], dpi, drawing, no_experiments, boundaries_path)
+    _check_options(panel, all_panels, held["resolution"], dpi, drawing, no_experiments, boundaries_path, overlay_path)
     params = resolve_params(params_path, set_items)
     settings = _settings(params, r_m, **held)
+    overlay = load_overlay(overlay_path, radius, mass_weighted, overlay_bins, params, r_m, settings)  # before any output
+    drawing = drawing._replace(overlay=overlay)
     experiments = None if no_experiments or types else _experiments()
     out, fmt = _check_output(output or _default_output(panel, types))
     json_out = _check_boundaries(boundaries_path)
@@ -163,12 +169,13 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
 
 
 def _check_options(panel, all_panels, resolution: int, dpi: float, drawing: Drawing = Drawing(),
-                   no_experiments: bool = False, boundaries_path=None) -> None:
+                   no_experiments: bool = False, boundaries_path=None, overlay_path=None) -> None:
     if sum((panel is not None, bool(all_panels), drawing.types)) != 1:
         raise OneLineUsageError("give exactly one of --panel NAME, --all or --types")
     if drawing.types:
         given = [name for name, on in (("--raster", drawing.raster), ("--support", drawing.support),
-                                       ("--no-experiments", no_experiments), ("--boundaries", boundaries_path)) if on]
+                                       ("--no-experiments", no_experiments), ("--boundaries", boundaries_path),
+                                       ("--overlay", overlay_path)) if on]
         if given:
             raise OneLineUsageError(f"{given[0]} is for the regime maps, not --types")
     if boundaries_path is not None and panel is None:
@@ -267,8 +274,10 @@ def _draw_and_save(panel, params, settings, experiments, path: str, fmt: str, dp
         plotting.draw_types(fig, params, settings)
     elif panel is not None:
         fig = plotting.panel_figure(dpi=dpi)
-        plotting.draw_single(fig, _maps(panel, params, settings, drawing.raster), experiments, support=drawing.support)
+        arts = plotting.draw_single(fig, _maps(panel, params, settings, drawing.raster), experiments, support=drawing.support)
+        draw_overlay_on(fig, arts, drawing.overlay, [panel])
     else:
         fig = plotting.composite_figure(dpi=dpi)
-        plotting.draw_all(fig, _maps(None, params, settings, drawing.raster), experiments, support=drawing.support)
+        arts = plotting.draw_all(fig, _maps(None, params, settings, drawing.raster), experiments, support=drawing.support)
+        draw_overlay_on(fig, arts, drawing.overlay, PANEL_ORDER)
     fig.savefig(path, format=fmt, dpi=dpi, metadata=plotting.save_metadata(fmt))
