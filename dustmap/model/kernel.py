@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["MODES", "COLD_MIN", "WARM_MIN", "mode", "wanted", "available", "load", "loaded", "classify_arrays", "cache_dir"]
+__all__ = ["MODES", "COLD_MIN", "WARM_MIN", "PAIRS_COLD_MIN", "mode", "wanted", "available", "load", "loaded", "classify_arrays", "cache_dir"]
 
 ENV = "DUSTMAP_KERNEL"
 MODES = ("auto", "numpy", "numba")
@@ -49,6 +49,9 @@ MODES = ("auto", "numpy", "numba")
 COLD_MIN = 1 << 23
 #: ``auto``: smallest batch classified by the kernel once it is loaded (faster from ~1e3 on).
 WARM_MIN = 1 << 12
+#: ``auto`` for :class:`dustmap.Pairs`: pair classifications (summed over the calls of one object) after
+#: which it loads the kernel (benchmarks/bench_kernel.py: the pass saves ~7-20 ns per pair and call).
+PAIRS_COLD_MIN = 1 << 26
 
 _STATE: dict = {"module": None, "failed": None, "installed": None}
 
@@ -73,8 +76,9 @@ def loaded() -> bool:
     return _STATE["module"] is not None
 
 
-def wanted(n: int) -> bool:
-    """Whether :func:`dustmap.classify` should use the kernel for a batch of ``n`` collisions."""
+def wanted(n: int, cold: int | None = None, warm: int | None = None) -> bool:
+    """Whether to use the kernel for a batch of ``n`` collisions (``auto``: at least ``cold`` while the
+    kernel is not loaded, at least ``warm`` once it is; defaults :data:`COLD_MIN`, :data:`WARM_MIN`)."""
     m = mode()
     if m == "numpy":
         return False
@@ -83,8 +87,8 @@ def wanted(n: int) -> bool:
             raise ImportError(f'{ENV}=numba, but numba is not installed (pip install "dustmap[fast]")')
         return True
     if _STATE["module"] is not None:
-        return n >= WARM_MIN
-    if n < COLD_MIN or _STATE["failed"] is not None or not available():
+        return n >= (WARM_MIN if warm is None else warm)
+    if n < (COLD_MIN if cold is None else cold) or _STATE["failed"] is not None or not available():
         return False
     try:
         load()

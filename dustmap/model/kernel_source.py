@@ -38,7 +38,7 @@ import numpy as np
 from .collision_types import TYPES
 from .conditions import GUARD, Cmp, Flag, Ref
 from .kernel_forms import CBRT_SOURCE, EXACT, FLAG_FORMS, FORMS, INTERMEDIATES
-from .kernel_template import COMPACT, DECODE, HEADER, NEEDS_NUMPY, NEEDS_VALUES, ORDER, STATIC_OUT, VALIDATE
+from .kernel_template import COMPACT, DECODE, HEADER, NEEDS_NUMPY, NEEDS_VALUES, ORDER, PAIRS_PASS, STATIC_OUT, VALIDATE
 from .outcomes import GROWTH, LABEL_CODES, NO_LABEL
 from .panels import _GROWTH_OF, GROWTH_EXCEPTIONS, PANEL_RULES
 
@@ -273,7 +273,7 @@ def _body() -> tuple[str, list[str]]:
     _classify_pass(names)
     values = _values_pass(names)
     main = _classify_pass(names)  # again, now unpacking every constant (values_pass may have added some)
-    return CBRT_SOURCE + "\n\n" + main + "\n\n" + values, names
+    return CBRT_SOURCE + "\n\n" + main + "\n\n" + values + "\n" + PAIRS_PASS, names
 
 
 def kernel_source() -> str:

@@ -19,7 +19,7 @@ schedules the same IEEE operations, never which operations are done.
 
 from __future__ import annotations
 
-__all__ = ["HEADER", "ORDER", "VALIDATE", "DECODE", "STATIC_OUT", "COMPACT", "NEEDS_NUMPY", "NEEDS_VALUES"]
+__all__ = ["HEADER", "ORDER", "VALIDATE", "DECODE", "STATIC_OUT", "COMPACT", "PAIRS_PASS", "NEEDS_NUMPY", "NEEDS_VALUES"]
 
 #: Label of an open collision that the numpy path classifies (guard band, no kernel form).
 NEEDS_NUMPY = -2
@@ -142,3 +142,52 @@ if nopen > 0:
                 j += 1
 b0 = b1"""
 
+
+#: The pass of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`): per pair, the
+#: number of its breakpoints at or below v selects the outcome of that interval; for a polygon pair
+#: (slot >= 0) the crossings above log10 v select inside (odd), below (even, > 0) or outside.
+PAIRS_PASS = '''
+@njit(
+    "void(float64[::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1], int32[::1],"
+    " float64[::1], boolean[:, ::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1])",
+    error_model="numpy",
+    cache=True,
+)
+def pairs_pass(v, bp, codes, lut_l, lut_a, lut_g, lut_ag, pr, slot, lv, spans, xc, fcodes, label_o, alt_o, growth_o, altg_o, prob_o):
+    """Pairs.classify: the outcome of each pair's velocity interval (see dustmap.model.kernel_pairs)."""
+    k = bp.shape[0]
+    state = np.zeros(lv.size, dtype=np.int64)
+    for e in range(spans.shape[0]):  # polygon pairs: edges crossed above log10 v
+        for s in range(lv.size):
+            state[s] += spans[e, s] & (xc[e, s] > lv[s])
+    for s in range(lv.size):  # inside (odd), below (even, > 0), outside
+        state[s] = 1 if state[s] % 2 == 1 else 2 if state[s] > 0 else 0
+    for i in range(v.size):
+        vi = v[i]
+        j = 0
+        if k > 0:
+            j += vi >= bp[0, i]
+        if k > 1:
+            j += vi >= bp[1, i]
+        if k > 2:
+            j += vi >= bp[2, i]
+        if k > 3:
+            j += vi >= bp[3, i]
+        if k > 4:
+            j += vi >= bp[4, i]
+        if k > 5:
+            j += vi >= bp[5, i]
+        for r in range(6, k):
+            j += vi >= bp[r, i]
+        s = slot[i]
+        if s < 0:
+            c = np.uint8(codes[i * (k + 1) + j])
+        else:
+            c = np.uint8(fcodes[(s * 3 + state[s]) * (k + 1) + j])
+        a = lut_a[c]
+        label_o[i] = lut_l[c]
+        alt_o[i] = a
+        growth_o[i] = lut_g[c]
+        altg_o[i] = lut_ag[c]
+        prob_o[i] = pr[i] if a >= 0 else 1.0
+'''

@@ -21,6 +21,7 @@ import numpy as np
 
 from .classify import (
     CHUNK,
+    kernel_dispatch,
     VELOCITY_LIMITS,
     Classification,
     InputError,
@@ -226,8 +227,11 @@ class _BreakpointTable:
         self.luts = tuple(table[:, i].copy() for i in range(4))  # label, alt, growth, alt_growth
         # per pair and interval: label, alt, growth, alt_growth (flat, row i = pair i)
         self.tables = tuple(lut.take(codes_all).reshape(-1) for lut in self.luts)
+        self.codes = codes_all.astype(np.int8).reshape(-1)  # the same, as combo codes (the compiled pass)
         self.base = np.arange(min(n, CHUNK), dtype=np.intp) * (k + 1)
         self.flags = [(f, codes.reshape(-1), self.bp[:, f].copy(), c) for f, codes, c in flags]
+        self.work = 0  # pairs classified so far (DUSTMAP_KERNEL=auto loads the kernel after PAIRS_COLD_MIN)
+        self.compiled = None  # the compiled pass's arrays (dustmap.model.kernel_pairs), on first use
 
     def _panel(self, panel, code, c, combos):
         """Breakpoints (K, n), codes (states, n, K + 1), pair probability and the flag pairs of one panel."""
@@ -274,6 +278,19 @@ class _BreakpointTable:
 
     def classify(self, v, label, alt, prob, growth, alt_growth) -> None:
         """Fill the output arrays (flat) for the flat velocities ``v``."""
+        self.work += self.n
+        kernel = kernel_dispatch()
+        if kernel.wanted(self.work, cold=kernel.PAIRS_COLD_MIN, warm=0):  # the compiled pass (dustmap[fast])
+            from .kernel_pairs import classify_pairs
+
+            flags = classify_pairs(self, v, label, alt, prob, growth, alt_growth)
+        else:
+            self._numpy(v, label, alt, prob, growth, alt_growth)
+            flags = self.flags
+        for f, codes, bp, c in flags:
+            self._flag_pairs(f, codes, bp, c, v, label, alt, prob, growth, alt_growth)
+
+    def _numpy(self, v, label, alt, prob, growth, alt_growth) -> None:
         size = min(self.n, CHUNK)
         j, idx, tmp = np.empty(size, dtype=np.int8), np.empty(size, dtype=np.intp), np.empty(size, dtype=bool)
         for s in range(0, self.n, CHUNK):
@@ -291,8 +308,6 @@ class _BreakpointTable:
             pr = prob[s:e]
             pr.fill(1.0)
             np.copyto(pr, self.prob[s:e], where=np.greater_equal(alt[s:e], 0, out=tt))
-        for f, codes, bp, c in self.flags:
-            self._flag_pairs(f, codes, bp, c, v, label, alt, prob, growth, alt_growth)
 
     def _fill(self, code, at, label, alt, prob, growth, alt_growth) -> None:
         code = code.astype(np.intp)

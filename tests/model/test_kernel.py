@@ -205,3 +205,45 @@ def test_second_process_loads_from_the_cache(compiled):
     assert out.returncode == 0, out.stderr
     index = list((folder / "kernels" / "__pycache__").glob("*.nbi"))
     assert index, "numba wrote no cache index"
+
+
+# --------------------------------------------------------------------------
+# dustmap.Pairs with the compiled pass
+# --------------------------------------------------------------------------
+def _pairs_both(monkeypatch, pairs, w):
+    monkeypatch.setenv("DUSTMAP_KERNEL", "numba")
+    a = pairs.classify(w)
+    monkeypatch.setenv("DUSTMAP_KERNEL", "numpy")
+    return a, pairs.classify(w)
+
+
+@pytest.mark.parametrize("over", [{}, {"exp18_p_stick": 0.0}, {"s2_phi": "mean", "r_m": 1000.0}, {"exp18_polygon_v": (30.0, 300.0, 3000.0, 100.0), "exp18_polygon_m": (1e-9, 1e-9, 1e-5, 1e-4)}])
+def test_pairs_pass(compiled, monkeypatch, params, over):
+    p = params.replace(**over)
+    m1, m2, v, phi1, phi2 = make_sample(300_000, seed=23)
+    pairs = Pairs(m1, m2, phi1, phi2, p)
+    t = pairs._table
+    rng = np.random.default_rng(4)
+    at = t.bp[rng.integers(0, max(t.k, 1), v.size), np.arange(v.size)] if t.k else v
+    at = np.where(np.isfinite(at) & (at >= 1e-30) & (at <= 1e30), at, v)
+    for w in (v, 10 ** rng.uniform(-4, 4, v.size), at, np.nextafter(at, 0), np.nextafter(at, np.inf)):
+        assert_same(*_pairs_both(monkeypatch, pairs, w))
+    assert t.compiled is not None and t.compiled["f"].size > 0  # the polygon pairs went through the pass
+
+
+def test_pairs_golden_grid_and_stability(compiled, monkeypatch, params):
+    for args in (golden_grid(), np.array(list(_stability_points(params))).T):
+        m1, m2, v, phi1, phi2 = args
+        assert_same(*_pairs_both(monkeypatch, Pairs(m1, m2, phi1, phi2, params), v))
+
+
+def test_pairs_auto_loads_the_kernel_after_enough_work(compiled, monkeypatch, params):
+    monkeypatch.delenv("DUSTMAP_KERNEL", raising=False)
+    m1, m2, v, phi1, phi2 = make_sample(1000, seed=1)
+    pairs = Pairs(m1, m2, phi1, phi2, params)
+    monkeypatch.setitem(kernel._STATE, "module", None)  # as in a fresh process
+    monkeypatch.setattr(kernel, "PAIRS_COLD_MIN", 2500)
+    pairs.classify(v), pairs.classify(v)
+    assert pairs._table.compiled is None and not kernel.loaded()
+    pairs.classify(v)  # 3000 pair classifications: the kernel is loaded and used
+    assert pairs._table.compiled is not None and kernel.loaded()
