@@ -7,6 +7,8 @@
   sample (the tests prove it for every input; this counts mismatches here);
 * what the kernel leaves open: collisions finished with numpy's polygon flags
   or P_stick, and those recomputed by the numpy path;
+* :class:`dustmap.Pairs` with the compiled pass against its numpy pass and
+  a full ``classify`` of the same collisions (1e6 pairs);
 * first-use costs, each in a fresh process: ``import numba``, compiling the
   kernel into an empty cache folder, loading it from the cache; and from them
   the batch size at which one batch pays for the first use (``kernel.COLD_MIN``).
@@ -97,6 +99,34 @@ def _open_shares(sample, p) -> dict:
     return {"values": stats.get("values", 0) / n, "numpy": stats.get("numpy", 0) / n}
 
 
+def _pairs(ctx: Context) -> dict:
+    """Pairs.classify(v, out=) with the compiled pass against its numpy pass and a full classify (numpy), 1e6 pairs."""
+    p = ctx.params
+    n = min(ctx.sample[0].size, 100_000 if ctx.quick else 1_000_000)
+    m1, m2, v, f1, f2 = (x[:n] for x in ctx.sample)
+    pairs = dustmap.Pairs(m1, m2, f1, f2, p)
+    out = pairs.empty()
+    w = v * 10 ** np.random.default_rng(0).uniform(-0.3, 0.3, n)
+
+    def pairs_with(m):
+        os.environ["DUSTMAP_KERNEL"] = m
+        try:
+            pairs.classify(w, out=out)
+        finally:
+            os.environ["DUSTMAP_KERNEL"] = "numpy"
+
+    same = {}
+    for m in ("numba", "numpy"):
+        pairs_with(m)
+        same[m] = [getattr(out, k).copy() for k in ("label", "alt_label", "p_label", "growth", "alt_growth")]
+    t = interleaved({"kernel": lambda: pairs_with("numba"), "numpy": lambda: pairs_with("numpy"),
+                     "classify": lambda: _mode("numpy")(m1, m2, w, f1, f2, p)}, 3 if ctx.quick else 7, n)  # fmt: skip
+    return {
+        "n": n, "per_pair_s": t, "ratio": t["kernel"] / t["classify"], "numpy_ratio": t["numpy"] / t["classify"],
+        "mismatches": int(sum(np.count_nonzero(a != b) for a, b in zip(same["numba"], same["numpy"]))),
+    }  # fmt: skip
+
+
 def _throughput(ctx: Context) -> list[dict]:
     from benchmarks.bench_scaling import throughput_vs_batch
 
@@ -137,10 +167,12 @@ def run(ctx: Context) -> dict:
         "cold_min": kernel.COLD_MIN,
         "warm_min": kernel.WARM_MIN,
         "throughput": _throughput(ctx),
+        "pairs": _pairs(ctx),
     }
     ctx.log(
         "kernel: " + ", ".join(f"{s['n']:.0e}: numpy {s['numpy_ns']:.1f} ns, kernel {s['kernel_ns']:.1f} ns -> {s['speedup']:.2f}x" for s in speed)
         + f"; mismatches {sum(res['mismatches'].values())}; first use: import numba {costs['import_numba_s']:.2f} s, compile "
-        f"{costs['compile_s']:.1f} s, cached load {costs['cached_load_s']:.2f} s"
+        f"{costs['compile_s']:.1f} s, cached load {costs['cached_load_s']:.2f} s; Pairs.classify {res['pairs']['ratio']:.3f}x of classify "
+        f"(numpy pass {res['pairs']['numpy_ratio']:.3f}x)"
     )
     return res

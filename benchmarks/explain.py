@@ -209,9 +209,26 @@ def _kernel_speedup(res: dict) -> str:
     )
 
 
+def _pairs_kernel(res: dict) -> str:
+    q = (res.get("kernel") or {}).get("pairs")
+    if not q:
+        return "Not measured: numba is not installed."
+    t = q["per_pair_s"]
+    return (
+        f"{q['n']:.0e} prepared pairs, new velocities, `out=`: compiled pass {t['kernel'] * 1e9:.1f} ns per pair, numpy pass "
+        f"{t['numpy'] * 1e9:.1f} ns, full `classify` {t['classify'] * 1e9:.1f} ns: {q['ratio']:.3f}x (numpy pass {q['numpy_ratio']:.3f}x); "
+        f"mismatches {q['mismatches']}.  The pass counts each pair's breakpoints at or below v and looks its interval's "
+        "outcome up; the polygon pairs compare numpy's log10 v with their stored edge crossings.  No arithmetic on "
+        "the thresholds, so exact by construction.  Per call it still checks the velocities (two reductions), copies "
+        "them into the result and streams ~80 bytes per pair (breakpoints, codes, probability, outputs): at 1e6 pairs "
+        "memory-bound."
+    )
+
+
 #: target key -> explanation function.
 EXPLAIN = {
     "kernel_speedup": _kernel_speedup,
+    "pairs_kernel_vs_classify": _pairs_kernel,
     "single_classify_vs_oracle": _single,
     "single_outcome_vs_oracle": _single,
     "default_params_overhead": _single,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from benchmarks.explain import _kernel_speedup, explain, proposals
+from benchmarks.explain import _kernel_speedup, _pairs_kernel, explain, proposals
 
 __all__ = ["render_markdown", "fmt", "prof_table"]
 
@@ -303,8 +303,8 @@ def _speed_md(res: dict) -> list[str]:
         "cache; at 1e6 pairs a call streams them from memory.  "
         "Exact by construction (breakpoints, docs/grid-codes.md).  The remaining cost is memory traffic "
         "(~90 bytes per pair and call: the sorted breakpoints, the outcome tables, the outputs and the copy of v) "
-        "and numpy's per-pass cost; the 0.1x target would need a compiled pass (comparisons and look-ups only, so "
-        "exact without any floating-point argument).",
+        "and numpy's per-pass cost.  With `dustmap[fast]` a compiled pass does it in one loop: "
+        + _pairs_kernel(res),
         "* **Compiled kernel** (`dustmap/model/kernel*.py`, `pip install \"dustmap[fast]\"`, docs/model.md Sect. 8): "
         + _kernel_speedup(res),
         "",

@@ -170,6 +170,7 @@ TARGETS = {
     "default_params_overhead": (1.2, "max", "x", "one `classify` call without `params` / with it", lambda r: r["single"]["default_vs_explicit"]),
     "pairs_vs_classify": (0.1, "max", "x", "`Pairs.classify` of 1e6 prepared pairs / full `classify`", lambda r: r["pairs"]["ratio"]),
     "kernel_speedup": (5.0, "min", "x", "compiled kernel (numba) / numpy path of `classify`, 1e7 collisions", lambda r: r["kernel"].get("speedup_large")),
+    "pairs_kernel_vs_classify": (0.1, "max", "x", "`Pairs.classify` with the compiled pass, 1e6 pairs / full `classify`", lambda r: r["kernel"].get("pairs", {}).get("ratio")),
 }
 
 
