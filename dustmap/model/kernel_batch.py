@@ -24,8 +24,9 @@ import numpy as np
 
 from .classify import CHUNK, MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, _classify_chunk, check_ranges
 from .kernel_forms import CONSTANTS
-from .kernel_source import BLOCK, FLAG_NAMES, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES, constant_names
+from .kernel_source import BLOCK, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES, constant_names
 from .panels import PanelInputs, label_growth
+from .polygon import exp18_vertices
 
 __all__ = ["run", "resolve", "constants", "PART"]
 
@@ -92,32 +93,42 @@ def run(mod, arrays, p, r_m, stats: dict | None = None) -> dict:
 _V_OUT = ("label", "alt", "growth", "alt_growth", "prob")
 
 
-def _value_arrays(out: dict, p, at, cols) -> list[np.ndarray]:
-    """The polygon flags and probabilities of the compact collisions ``cols`` (at ``at``), each computed by
-    numpy only for the collisions whose rule table uses it (the others get a placeholder, never read)."""
+def polygon_edges(p) -> np.ndarray:
+    """The non-horizontal Exp 18 polygon edges as rows x1, y1, y2, x2 - x1, y2 - y1 (as polygon.py computes them)."""
+    xs, ys = exp18_vertices(p)
+    n = len(xs)
+    e = [(xs[i], ys[i], ys[(i + 1) % n], xs[(i + 1) % n] - xs[i], ys[(i + 1) % n] - ys[i]) for i in range(n) if ys[i] != ys[(i + 1) % n]]
+    return np.ascontiguousarray(np.array(e, dtype=float).reshape(-1, 5).T)
+
+
+def _probabilities(out: dict, p, at, cols) -> list[np.ndarray]:
+    """The probabilities (P_stick) of the compact collisions ``cols`` (at ``at``), computed by numpy only for
+    the collisions whose rule table uses them (the others get 1, never read)."""
     ctype = out["ctype"][at]
-    arrays = {name: np.zeros(at.size, dtype=bool) for name in FLAG_NAMES} | {name: np.ones(at.size) for name in PROB_NAMES}
-    for types in set(VALUE_TYPES.values()):
+    arrays = []
+    for name in PROB_NAMES:
+        x = np.ones(at.size)
+        types = VALUE_TYPES[name]
         sel = np.flatnonzero(ctype == types[0]) if len(types) == 1 else np.flatnonzero(np.isin(ctype, types))
         if sel.size:
-            c = PanelInputs(*(x[sel] for x in cols), p)  # one object per table: the polygon is counted once
-            for name in (n for n, t in VALUE_TYPES.items() if t == types):
-                arrays[name][sel] = getattr(c, name)
-    return [arrays[name] for name in FLAG_NAMES + PROB_NAMES]
+            x[sel] = getattr(PanelInputs(*(c[sel] for c in cols), p), name)
+        arrays.append(x)
+    return arrays
 
 
 def _values(mod, out: dict, K, p, idx, vals) -> tuple[np.ndarray, np.ndarray]:
     """``values_pass`` on the compact collisions ``vals`` (at ``idx``); returns those it leaves to numpy."""
-    left = np.zeros(idx.size, dtype=bool)
+    edges = polygon_edges(p)
+    outs = [out[k] for k in _V_OUT]
+    left = []
     for s in range(0, idx.size, CHUNK):
-        at, sl = idx[s : s + CHUNK], slice(s, s + CHUNK)
-        cols = [np.ascontiguousarray(x) for x in vals[:, sl]]
-        res = [np.empty(at.size, dtype=np.int8) for _ in range(4)] + [np.empty(at.size)]
-        if mod.values_pass(*cols, K, *_value_arrays(out, p, at, cols), *res):
-            left[sl] = res[0] == NEEDS_NUMPY
-        for k, x in zip(_V_OUT, res):
-            out[k][at] = x  # those left to numpy are overwritten next
-    return idx[left], vals[:, left]
+        at = idx[s : s + CHUNK]
+        cols = [np.ascontiguousarray(x) for x in vals[:, s : s + CHUNK]]
+        lm, lv = np.log10(cols[0]), np.log10(cols[2])  # numpy's, as PanelInputs' polygon flags use
+        if mod.values_pass(*cols, K, lm, lv, edges, *_probabilities(out, p, at, cols), at, *outs):
+            left.append(s + np.flatnonzero(out["label"][at] == NEEDS_NUMPY))
+    sel = np.concatenate(left) if left else np.zeros(0, dtype=np.intp)
+    return idx[sel], vals[:, sel]
 
 
 def _numpy(out: dict, p, r_m, idx, vals) -> None:

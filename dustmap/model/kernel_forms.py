@@ -147,7 +147,7 @@ CBRT_MAX_ULP = 10
 CBRT_SOURCE = '''
 @njit(inline="always", error_model="numpy")
 def _cbrt_start(x):
-    return i2f((0x553EF0FF - (((f2i(x) >> 32) * 2863311531) >> 33)) << 32)
+    return i2f((0x553EF0FF - ((((f2i(x) >> 32) & 0xFFFFFFFF) * 2863311531) >> 33)) << 32)
 
 
 @njit(inline="always", error_model="numpy")

@@ -38,7 +38,7 @@ import numpy as np
 from .collision_types import TYPES
 from .conditions import GUARD, Cmp, Flag, Ref
 from .kernel_forms import CBRT_SOURCE, EXACT, FLAG_FORMS, FORMS, INTERMEDIATES
-from .kernel_template import COMPACT, DECODE, HEADER, NEEDS_NUMPY, NEEDS_VALUES, ORDER, PAIRS_PASS, STATIC_OUT, VALIDATE
+from .kernel_template import COMPACT, DECODE, FLAG_SOURCES, HEADER, NEEDS_NUMPY, NEEDS_VALUES, ORDER, PAIRS_PASS, POLYGON, STATIC_OUT, VALIDATE
 from .outcomes import GROWTH, LABEL_CODES, NO_LABEL
 from .panels import _GROWTH_OF, GROWTH_EXCEPTIONS, PANEL_RULES
 
@@ -130,7 +130,7 @@ class _Body:
     def flag(self, a: Flag) -> tuple[str, str]:
         """(value, decided) sources of a polygon flag."""
         if self.values_known:
-            return f"fl_{a.name}[i]", "True"
+            return f"({FLAG_SOURCES[a.name]})", "True"
         if a.name not in FLAG_FORMS:
             return "False", "False"
         val, known, deps = FLAG_FORMS[a.name]
@@ -203,11 +203,11 @@ class _Body:
             hit = " & ".join([f"(ct == {TYPES.index(t)})"] + [g[0] for g in got if g])
             lab1 = LABEL_CODES[lab] + 1
             if any(g is None for g in got):  # no kernel form for the condition: numpy decides
-                self.lines.append(f"w = w | {_FIX} * ({hit} & (((w & 255) == {lab1}) | (((w >> 8) & 255) == {lab1})))")
+                self.lines.append(f"w = (w | {_FIX}) if ({hit} & (((w & 255) == {lab1}) | (((w >> 8) & 255) == {lab1}))) else w")
                 continue
             x = (_GROWTH_OF[LABEL_CODES[lab]] + 1) ^ (GROWTH.index(colour) + 1)
-            self.lines.append(f"w = w ^ ({x << 16} * ({hit} & ((w & 255) == {lab1})))")
-            self.lines.append(f"w = w ^ ({x << 24} * ({hit} & (((w >> 8) & 255) == {lab1})))")
+            self.lines.append(f"w = (w ^ {x << 16}) if ({hit} & ((w & 255) == {lab1})) else w")
+            self.lines.append(f"w = (w ^ {x << 24}) if ({hit} & (((w >> 8) & 255) == {lab1})) else w")
 
 
 _F8, _I8, _B1 = "float64[::1]", "int8[::1]", "boolean[::1]"
@@ -216,13 +216,14 @@ _F8, _I8, _B1 = "float64[::1]", "int8[::1]", "boolean[::1]"
 def _loop_body(values_known: bool, constants: list[str]) -> list[str]:
     b = _Body(values_known, constants)
     probs = [code for code, panel in enumerate(TYPES) if b.panel(code, panel)]
-    b.lines.append("w = " + " | ".join(f"(r{c} * (ct == {c}))" for c in range(len(TYPES))))
+    b.lines.append(f"w = r{len(TYPES) - 1}")  # the collision's own table (selects, no integer products)
+    b.lines += [f"w = r{c} if ct == {c} else w" for c in range(len(TYPES) - 2, -1, -1)]
     b.lines.append("u = " + " | ".join(f"(u{c} & (ct == {c}))" for c in range(len(TYPES))))
     b.exceptions()
-    lines = ORDER.splitlines() + ([] if values_known else VALIDATE.splitlines()) + b.lines + DECODE.splitlines()
-    if values_known:
-        return lines + ["q = 1.0"] + [f"q = q{c} if ct == {c} else q" for c in probs] + ["prob_o[i] = q"]
-    return lines + STATIC_OUT.splitlines()
+    if not values_known:
+        return ORDER.splitlines() + VALIDATE.splitlines() + b.lines + DECODE.splitlines() + STATIC_OUT.splitlines()
+    prob = ["q = 1.0"] + [f"q = q{c} if ct == {c} else q" for c in probs] + ["prob_o[i] = q"]
+    return ORDER.splitlines() + b.lines + DECODE.splitlines() + prob
 
 
 def _classify_pass(constants: list[str]) -> str:
@@ -253,18 +254,28 @@ def _classify_pass(constants: list[str]) -> str:
     return "\n".join(block + [""] + head + ["    return b0, nbad, j", ""])
 
 
+_V_OUTS = ("label_o", "alt_o", "growth_o", "altg_o", "prob_o")
+
+
 def _values_pass(constants: list[str]) -> str:
     body = _loop_body(True, constants)
-    values = "".join(f"fl_{f}, " for f in FLAG_NAMES) + "".join(f"pr_{f}, " for f in PROB_NAMES)
-    sig = [_F8] * 6 + [_B1] * len(FLAG_NAMES) + [_F8] * len(PROB_NAMES) + [_I8] * 4 + [_F8]
+    probs = "".join(f"pr_{f}, " for f in PROB_NAMES)
+    sig = [_F8] * 8 + ["float64[:, ::1]"] + [_F8] * len(PROB_NAMES) + ["int64[::1]"] + [_I8] * 4 + [_F8]
+    outs = ", ".join("out_" + o for o in _V_OUTS)
     head = [
-        f'@njit("int64({", ".join(sig)})", error_model="numpy", cache=True)',
-        f"def values_pass(m1, m2, v, phi1, phi2, K, {values}label_o, alt_o, growth_o, altg_o, prob_o):",
-        '    """Classify collisions given their polygon flags and probabilities; returns the number left to numpy."""',
+        f'@njit("int64({", ".join(sig)})", error_model="numpy", cache=True, pipeline_class=NoAliasCompiler)',
+        f"def values_pass(m1, m2, v, phi1, phi2, K, lm, lv, edges, {probs}idx, {outs}):",
+        '    """Classify compact collisions given numpy\'s log10 m_p, log10 v and probabilities; store the results at'
+        ' idx; returns the number left to numpy."""',
+        "    prefer_wide_vectors()",
         "    nopen = 0",
     ]
+    head += [f"    {o} = np.empty(m1.size, dtype=np.{'float64' if o == 'prob_o' else 'int8'})" for o in _V_OUTS]
     head += [f"    k_{c} = K[{i}]" for i, c in enumerate(constants)]
+    head += ["    " + x for x in (POLYGON.splitlines() if FLAG_NAMES else [])]
     head += ["    for i in range(m1.size):"] + ["        " + x for x in body]
+    head += ["    for i in range(m1.size):  # into the part (a separate loop: the one above vectorizes)", "        g = idx[i]"]
+    head += [f"        out_{o}[g] = {o}[i]" for o in _V_OUTS]
     return "\n".join(head + ["    return nopen", ""])
 
 

@@ -19,7 +19,7 @@ schedules the same IEEE operations, never which operations are done.
 
 from __future__ import annotations
 
-__all__ = ["HEADER", "ORDER", "VALIDATE", "DECODE", "STATIC_OUT", "COMPACT", "PAIRS_PASS", "NEEDS_NUMPY", "NEEDS_VALUES"]
+__all__ = ["HEADER", "ORDER", "VALIDATE", "DECODE", "STATIC_OUT", "COMPACT", "POLYGON", "FLAG_SOURCES", "PAIRS_PASS", "NEEDS_NUMPY", "NEEDS_VALUES"]
 
 #: Label of an open collision that the numpy path classifies (guard band, no kernel form).
 NEEDS_NUMPY = -2
@@ -142,6 +142,20 @@ if nopen > 0:
                 j += 1
 b0 = b1"""
 
+
+#: ``values_pass``: the Exp 18 polygon crossings of one collision from numpy's log10 m_p (``lm``) and
+#: log10 v (``lv``) -- the operations of :func:`~dustmap.model.polygon.exp18_edge_crossings` and
+#: :func:`~dustmap.model.polygon.exp18_count`, on the edges x1, y1, y2, x2 - x1, y2 - y1 (rows of ``edges``,
+#: the non-horizontal ones, from :func:`~dustmap.model.polygon.exp18_vertices`), so the same count.
+POLYGON = """\
+crossing = np.zeros(m1.size, dtype=np.int64)
+for e in range(edges.shape[1]):  # edges outside, collisions inside: the inner loop vectorizes
+    for i in range(m1.size):
+        spans = (edges[1, e] > lm[i]) != (edges[2, e] > lm[i])
+        crossing[i] += spans & (edges[0, e] + (lm[i] - edges[1, e]) * edges[3, e] / edges[4, e] > lv[i])"""
+
+#: The polygon flags from the crossings, as :class:`~dustmap.model.panels.PanelInputs` defines them.
+FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossing[i] > 0) & (crossing[i] % 2 == 0)"}
 
 #: The pass of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`): per pair, the
 #: number of its breakpoints at or below v selects the outcome of that interval; for a polygon pair

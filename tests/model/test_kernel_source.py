@@ -23,7 +23,9 @@ from dustmap.model import kernel_source as ks
 from dustmap.model.classify import input_arrays
 from dustmap.model.conditions import GUARD, Cmp
 from dustmap.model.kernel import classify_arrays
-from dustmap.model.kernel_batch import constants
+from dustmap.model.kernel_batch import constants, polygon_edges
+from dustmap.model.kernel_template import FLAG_SOURCES
+from dustmap.model.polygon import exp18_edge_crossings
 from dustmap.model.kernel_forms import CBRT_MAX_ULP, CBRT_SOURCE, EXACT, FORMS, INTERMEDIATES
 from dustmap.model.panels import PANEL_RULES, PanelInputs
 
@@ -59,6 +61,22 @@ def test_source_is_deterministic_and_complete():
                 if isinstance(a, Cmp) and a.rhs.kind == "threshold":
                     assert a.rhs.name in FORMS or a.rhs.name in EXACT, (panel, a)
     assert ks.FLAG_NAMES == ("exp18_below", "exp18_inside") and ks.PROB_NAMES == ("p_stick_pP",)
+    assert set(FLAG_SOURCES) == set(ks.FLAG_NAMES)  # the values pass derives every flag from the crossings
+    assert ks.VALUE_TYPES == {"exp18_below": (5,), "exp18_inside": (5,), "p_stick_pP": (4,)}
+
+
+@pytest.mark.parametrize("polygon", [{}, {"exp18_polygon_v": (10.0, 1000.0, 10.0, 1000.0), "exp18_polygon_m": (1e-9, 1e-5, 1e-5, 1e-9)}])
+def test_polygon_edges_give_polygon_py_crossings(params, polygon):
+    # the values pass's edges, in polygon.py's operations, cross every mass line where polygon.py does
+    p = params.replace(**polygon)
+    e = polygon_edges(p)
+    lm = np.log10(10 ** np.random.default_rng(8).uniform(-11, -2, 5000))
+    mine = [((y1 > lm) != (y2 > lm), x1 + (lm - y1) * dx / dy) for x1, y1, y2, dx, dy in e.T]
+    theirs = exp18_edge_crossings(lm, p)
+    assert len(mine) == len(theirs)
+    for (s1, x1), (s2, x2) in zip(mine, theirs):
+        np.testing.assert_array_equal(s1, s2)
+        np.testing.assert_array_equal(x1, x2)
 
 
 def test_source_follows_the_rule_tables(monkeypatch):
