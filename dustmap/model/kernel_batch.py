@@ -6,12 +6,13 @@ finished (:func:`resolve`) while its outputs are still in cache.
 ``classify_pass`` copies its open
 collisions, block by block while they are in cache, to compact buffers: their
 index, kind and ordered inputs.  For those of kind
-:data:`~dustmap.model.kernel_source.NEEDS_VALUES`, numpy computes the polygon
-flags and probabilities the rule tables need
-(:class:`~dustmap.model.panels.PanelInputs`, the code of
-:func:`dustmap.classify`) and ``values_pass`` finishes the tables; those of
-kind :data:`~dustmap.model.kernel_source.NEEDS_NUMPY` (a guard band, a
-threshold without a kernel form) are classified by the numpy path itself
+:data:`~dustmap.model.kernel_source.NEEDS_VALUES`, numpy computes the values
+the rule tables need -- P_stick by :class:`~dustmap.model.panels.PanelInputs`,
+log10 m_p and log10 v for the Exp 18 polygon, whose crossings ``values_pass``
+counts with the operations of :mod:`dustmap.model.polygon` -- and
+``values_pass`` finishes the tables; those of kind
+:data:`~dustmap.model.kernel_source.NEEDS_NUMPY` (a guard band, a threshold
+without a kernel form) are classified by the numpy path itself
 (:func:`~dustmap.model.classify._classify_chunk`,
 :func:`~dustmap.model.panels.label_growth`).  numpy's elementwise functions
 give an element the same bits in any array, so computing on the compact

@@ -18,10 +18,10 @@ a Python module with two loops over collisions, compiled by numba
   its velocity lies in the guard band of a threshold of its table.  Block by
   block (:data:`BLOCK`, while in cache), the open collisions are copied to
   compact buffers for :mod:`dustmap.model.kernel_fixup`.
-* ``values_pass`` -- the same tables for compact collisions, given the
-  polygon flags (:data:`FLAG_NAMES`) and probabilities (:data:`PROB_NAMES`)
-  that numpy computed for them (P_stick with D22: a probability of 0 or 1 is
-  a certain outcome).
+* ``values_pass`` -- the same tables for compact collisions, given numpy's
+  log10 of m_p and v (the polygon flags :data:`FLAG_NAMES`, counted as
+  :mod:`dustmap.model.polygon` counts them) and numpy's probabilities
+  (:data:`PROB_NAMES`; D22: a probability of 0 or 1 is a certain outcome).
 
 The generated code also runs as plain Python (:func:`python_namespace`, for
 tests).  Nothing of a parameter set is in the source: parameters and
@@ -49,7 +49,7 @@ BLOCK = 2048
 _FIX, _VALUES = 1 << 32, 1 << 33
 
 _RULES = [r for rules in PANEL_RULES.values() for r in rules]
-#: The velocity-dependent flags of the rule tables, in the order ``values_pass`` takes them.
+#: The velocity-dependent flags of the rule tables (derived in ``values_pass`` from the crossings).
 FLAG_NAMES: tuple[str, ...] = tuple(sorted({a.name for r in _RULES for a in r.when.atoms if isinstance(a, Flag)}))
 #: The computed probabilities of the rule tables (``Rule.p = T.<name>``), in the order ``values_pass`` takes them.
 PROB_NAMES: tuple[str, ...] = tuple(sorted({r.p.name for r in _RULES if isinstance(r.p, Ref) and r.p.kind == "threshold"}))
@@ -156,7 +156,7 @@ class _Body:
                 bands += [got[1]] if got[1] else []
         w, q = self._outcome(r, unknown)
         holds = " & ".join(vals) or "True"
-        if maybe:  # an undecided flag: numpy computes the flags (unless an earlier rule holds)
+        if maybe:  # an undecided flag: values_pass decides (unless an earlier rule holds)
             w = f"({_VALUES} if ({' | '.join(maybe)}) else {w})"
         self.lines.append(f"r{code} = {w} if {holds} else r{code}")
         if prob:
