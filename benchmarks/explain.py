@@ -212,7 +212,7 @@ def _kernel_speedup(res: dict) -> str:
 def _pairs_kernel(res: dict) -> str:
     q = (res.get("kernel") or {}).get("pairs")
     if not q:
-        return "Not measured: numba is not installed."
+        return "not measured here (numba is not installed)."
     t = q["per_pair_s"]
     return (
         f"{q['n']:.0e} prepared pairs, new velocities, `out=`: compiled pass {t['kernel'] * 1e9:.1f} ns per pair, numpy pass "

@@ -57,6 +57,14 @@ def test_quick_benchmark(tmp_path):
         assert t["pass"] == (t["verdict"] == "pass"), key
         assert t["margin"] and ("above" in t["margin"] or "below" in t["margin"]), key
         assert t["kind"] in ("min", "max"), key
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        assert res["kernel"] == {"available": False} and "kernel_speedup" not in res["targets"]
+    else:  # the compiled kernel: measured, and the same results as the numpy path
+        k = res["kernel"]
+        assert res["targets"]["kernel_speedup"]["value"] > 0 and res["targets"]["pairs_kernel_vs_classify"]["value"] > 0
+        assert sum(k["mismatches"].values()) == 0 and k["pairs"]["mismatches"] == 0
     m = res["machine"]
     for k in ("cpu", "cores", "python", "numpy", "matplotlib", "date"):
         assert m[k], k

@@ -363,6 +363,12 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
         input a scalar) numpy scalars, computed by the scalar path
         (:mod:`dustmap.model.scalar`).
 
+    Notes
+    -----
+    A large batch may be classified by the optional compiled kernel (``pip install
+    "dustmap[fast]"``; ``DUSTMAP_KERNEL=auto|numpy|numba``, :mod:`dustmap.model.kernel`):
+    the same arrays, bit for bit (docs/model.md Sect. 8).
+
     Raises
     ------
     InputError
