@@ -411,18 +411,7 @@ def classification_from(r: dict, v, p: Params) -> Classification:
     """The :class:`Classification` of the result arrays ``r`` (keys ctype, label, alt, prob, growth,
     alt_growth, brk, first, mp, mt, phip, phit) and velocities ``v``."""
     return Classification(
-        ctype=r["ctype"],
-        label=r["label"],
-        alt_label=r["alt"],
-        p_label=r["prob"],
-        p_frag=float(p.p_frag_b1),
-        growth=r["growth"],
-        alt_growth=r["alt_growth"],
-        breakup_is_target=r["brk"],
-        first_is_projectile=r["first"],
-        mp=r["mp"],
-        mt=r["mt"],
-        phip=r["phip"],
-        phit=r["phit"],
-        v=v,
-    )
+        ctype=r["ctype"], label=r["label"], alt_label=r["alt"], p_label=r["prob"], p_frag=float(p.p_frag_b1),
+        growth=r["growth"], alt_growth=r["alt_growth"], breakup_is_target=r["brk"], first_is_projectile=r["first"],
+        mp=r["mp"], mt=r["mt"], phip=r["phip"], phit=r["phit"], v=v,
+    )  # fmt: skip

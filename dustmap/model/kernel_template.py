@@ -160,7 +160,7 @@ FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossin
 #: The pass of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`): per pair, the
 #: number of its breakpoints at or below v selects the outcome of that interval; for a polygon pair
 #: (slot >= 0) the crossings above log10 v select inside (odd), below (even, > 0) or outside.
-PAIRS_PASS = '''
+_PAIRS_PASS = '''
 @njit(
     "void(float64[::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1], int32[::1],"
     " float64[::1], boolean[:, ::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1])",
@@ -179,18 +179,7 @@ def pairs_pass(v, bp, codes, lut_l, lut_a, lut_g, lut_ag, pr, slot, lv, spans, x
     for i in range(v.size):
         vi = v[i]
         j = 0
-        if k > 0:
-            j += vi >= bp[0, i]
-        if k > 1:
-            j += vi >= bp[1, i]
-        if k > 2:
-            j += vi >= bp[2, i]
-        if k > 3:
-            j += vi >= bp[3, i]
-        if k > 4:
-            j += vi >= bp[4, i]
-        if k > 5:
-            j += vi >= bp[5, i]
+{UNROLLED}
         for r in range(6, k):
             j += vi >= bp[r, i]
         s = slot[i]
@@ -205,3 +194,5 @@ def pairs_pass(v, bp, codes, lut_l, lut_a, lut_g, lut_ag, pr, slot, lv, spans, x
         altg_o[i] = lut_ag[c]
         prob_o[i] = pr[i] if a >= 0 else 1.0
 '''
+# the first six breakpoint comparisons written out (a loop of unknown, small length would be vectorized badly)
+PAIRS_PASS = _PAIRS_PASS.replace("{UNROLLED}", "\n".join(f"        if k > {r}:\n            j += vi >= bp[{r}, i]" for r in range(6)))
