@@ -44,11 +44,14 @@ __all__ = ["MODES", "COLD_MIN", "WARM_MIN", "PAIRS_COLD_MIN", "mode", "wanted", 
 
 ENV = "DUSTMAP_KERNEL"
 MODES = ("auto", "numpy", "numba")
-#: ``auto``: smallest batch that loads the kernel (benchmarks/bench_kernel.py: the first use costs
-#: ~0.5 s with a warm disk cache, the kernel saves ~75 ns per collision).
+#: ``auto``: smallest batch that loads the kernel.  Its first use in a process costs ~0.4 s (importing
+#: numba, loading the compiled kernel from the disk cache) and it saves ~75 ns per collision, so one batch
+#: repays that from ~5e6 collisions (benchmarks/bench_kernel.py, ``break_even_batch``); 2^23 = 8.4e6
+#: leaves a margin for slower disks.  (A first compile on a new machine, ~5 s, is paid once.)
 COLD_MIN = 1 << 23
-#: ``auto``: smallest batch classified by the kernel once it is loaded (faster from ~1e3 on).
-WARM_MIN = 1 << 12
+#: ``auto``: smallest batch classified by the kernel once it is loaded: it is faster than the numpy
+#: path at every batch size measured (2 to 1e7 collisions; ~40 us per call against ~200 us).
+WARM_MIN = 1
 #: ``auto`` for :class:`dustmap.Pairs`: pair classifications (summed over the calls of one object) after
 #: which it loads the kernel (benchmarks/bench_kernel.py: the pass saves ~7-20 ns per pair and call).
 PAIRS_COLD_MIN = 1 << 26

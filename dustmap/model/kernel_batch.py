@@ -25,7 +25,7 @@ import numpy as np
 
 from .classify import CHUNK, MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, _classify_chunk, check_ranges
 from .kernel_forms import CONSTANTS
-from .kernel_source import BLOCK, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES, constant_names
+from .kernel_source import BLOCK, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES
 from .panels import PanelInputs, label_growth
 from .polygon import exp18_vertices
 
@@ -38,16 +38,28 @@ OUTPUTS = {"label": np.int8, "alt": np.int8, "growth": np.int8, "alt_growth": np
            "brk": bool, "first": bool, "mp": float, "mt": float, "phip": float, "phit": float}  # fmt: skip
 
 
-def constants(p, r_m) -> np.ndarray:
-    """The vector ``K`` of the kernel for the parameter set ``p`` and the ``r_m`` override."""
+_K_CACHE: dict = {}
+
+
+def constants(p, r_m, names) -> np.ndarray:
+    """The vector ``K`` of the kernel (entries ``names``, the module's ``CONSTANT_NAMES``) for the
+    parameter set ``p`` and the ``r_m`` override; computed once per parameter set."""
+    key = (id(p), r_m, names)
+    hit = _K_CACHE.get(key)
+    if hit is not None and hit[0] is p:
+        return hit[1]
     static = {
         "r_m": p.r_m if r_m is None else r_m,
         "phi_c": p.phi_c,
         "brk": {"target": 1.0, "projectile": 2.0}.get(p.b1_breakup_body, 0.0),
         "m_lo": MASS_LIMITS[0], "m_hi": MASS_LIMITS[1], "v_lo": VELOCITY_LIMITS[0], "v_hi": VELOCITY_LIMITS[1], "phi_lo": PHI_MIN,
     }  # fmt: skip
-    vals = [static[k] if k in static else getattr(p, k[2:]) if k.startswith("p_") else CONSTANTS[k](p) for k in constant_names()]
-    return np.array([float(x) for x in vals], dtype=np.float64)
+    vals = [static[k] if k in static else getattr(p, k[2:]) if k.startswith("p_") else CONSTANTS[k](p) for k in names]
+    K = np.array([float(x) for x in vals], dtype=np.float64)
+    if len(_K_CACHE) > 64:
+        _K_CACHE.clear()
+    _K_CACHE[key] = (p, K)
+    return K
 
 
 def _grown(x: np.ndarray, used: int) -> np.ndarray:
@@ -71,7 +83,7 @@ def run(mod, arrays, p, r_m, stats: dict | None = None) -> dict:
     flat = [np.ravel(x) for x in arrays]  # contiguous (a copy only where broadcast)
     n = flat[0].size
     out = {k: np.empty(n, dtype=t) for k, t in OUTPUTS.items()}
-    K = constants(p, r_m)
+    K = constants(p, r_m, mod.CONSTANT_NAMES)
     buf = (np.empty(8 * BLOCK, dtype=np.int64), np.empty(8 * BLOCK, dtype=np.int8), np.empty((5, 8 * BLOCK)))
     for s in range(0, n, PART):
         e = min(s + PART, n)

@@ -284,7 +284,8 @@ def _body() -> tuple[str, list[str]]:
     _classify_pass(names)
     values = _values_pass(names)
     main = _classify_pass(names)  # again, now unpacking every constant (values_pass may have added some)
-    return CBRT_SOURCE + "\n\n" + main + "\n\n" + values + "\n" + PAIRS_PASS, names
+    table = f"\n#: The names of the entries of K, in order.\nCONSTANT_NAMES = {tuple(names)!r}\n"
+    return table + CBRT_SOURCE + "\n\n" + main + "\n\n" + values + "\n" + PAIRS_PASS, names
 
 
 def kernel_source() -> str:
@@ -294,7 +295,8 @@ def kernel_source() -> str:
 
 def constant_names() -> list[str]:
     """Names of the entries of ``K`` in order: ``p_<parameter>``, the forms' constants, and the
-    static ones (``r_m``, ``phi_c``, ``brk``, the input limits)."""
+    static ones (``r_m``, ``phi_c``, ``brk``, the input limits).  The generated module has them as
+    ``CONSTANT_NAMES`` (what :func:`dustmap.model.kernel_batch.constants` reads: no regeneration per call)."""
     return _body()[1]
 
 

@@ -53,7 +53,7 @@ def test_source_is_deterministic_and_complete():
     compile(src, "kernel", "exec")
     assert "def classify_pass(" in src and "def values_pass(" in src and "def _block(" in src
     names = ks.constant_names()
-    assert len(names) == len(set(names))
+    assert len(names) == len(set(names)) and tuple(names) == PY.CONSTANT_NAMES
     # every comparison of every rule table is decided in the kernel, exactly or guarded
     for panel, rules in PANEL_RULES.items():
         for r in rules:
@@ -139,7 +139,7 @@ def test_invalid_input_names_it(params):
 # --------------------------------------------------------------------------
 def _form_ratios(name, mp, mt, v, php, pht, p):
     """(lhs / rhs)^(1/k) of each part of a form, as the kernel computes them (Python floats)."""
-    K = dict(zip(ks.constant_names(), constants(p, None)))
+    K = dict(zip(PY.CONSTANT_NAMES, constants(p, None, PY.CONSTANT_NAMES)))
     env = {"math": math, "_cbrt": PY._cbrt, "vv": v, "mp": mp, "mt": mt, "php": php, "pht": pht, **{"k_" + k: x for k, x in K.items()}}
     form = FORMS[name]
 
