@@ -211,6 +211,7 @@ class _Body:
 
 
 _F8, _I8, _B1 = "float64[::1]", "int8[::1]", "boolean[::1]"
+_IN = "Array(float64, 1, 'C', readonly=True)"  # inputs: also read-only arrays (a writable one converts)
 
 
 def _loop_body(values_known: bool, constants: list[str]) -> list[str]:
@@ -239,7 +240,7 @@ def _classify_pass(constants: list[str]) -> str:
     ]
     block += [f"    k_{c} = K[{i}]" for i, c in enumerate(constants)]
     block += ["    for i in range(m1.size):"] + ["        " + x for x in body] + ["    return nbad, nopen", ""]
-    sig = [_F8] * 6 + [_I8] * 5 + [_F8, _B1, _B1] + [_F8] * 4 + ["int64", "int64[::1]", _I8, "float64[:, ::1]", "int64"]
+    sig = [_IN] * 6 + [_I8] * 5 + [_F8, _B1, _B1] + [_F8] * 4 + ["int64", "int64[::1]", _I8, "float64[:, ::1]", "int64"]
     head = [
         f'@njit("UniTuple(int64, 3)({", ".join(sig)})", error_model="numpy", cache=True)',
         f"def classify_pass({arrays}, b0, cidx, ckind, cval, j):",

@@ -247,3 +247,12 @@ def test_pairs_auto_loads_the_kernel_after_enough_work(compiled, monkeypatch, pa
     assert pairs._table.compiled is None and not kernel.loaded()
     pairs.classify(v)  # 3000 pair classifications: the kernel is loaded and used
     assert pairs._table.compiled is not None and kernel.loaded()
+
+
+def test_read_only_inputs(compiled, monkeypatch, params):
+    args = [np.ascontiguousarray(x) for x in make_sample(10_000, seed=6)]
+    for a in args:
+        a.setflags(write=False)
+    check(monkeypatch, *args, params)
+    m1, m2, v, phi1, phi2 = args
+    assert_same(*_pairs_both(monkeypatch, Pairs(m1, m2, phi1, phi2, params), v))
