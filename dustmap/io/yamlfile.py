@@ -26,6 +26,7 @@ else of dustmap), so every layer may use it.
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from pathlib import Path
 from typing import Any
@@ -67,13 +68,14 @@ def parse_number(text: str) -> float | None:
 def as_number(value: Any) -> float | None:
     """``value`` as a float if it is a number (int, float or decimal text), else None.
 
-    Booleans are not numbers; an integer too large for a float is ``inf`` (the
+    Real numbers are ints, floats and their numpy kinds (``np.float32(7)``,
+    ``np.int64(7)``); booleans (``np.bool_`` too) are not numbers; an integer too large for a float is ``inf`` (the
     callers then say it must be finite).  The one definition used by the
     parameter files, ``--set`` and the experiment table.
     """
     if isinstance(value, str):
         value = parse_number(value)
-    if value is None or isinstance(value, bool) or not isinstance(value, (int, float)):
+    if value is None or isinstance(value, bool) or not isinstance(value, numbers.Real):
         return None
     try:
         return float(value)
@@ -136,10 +138,34 @@ def _strict_loader():
         ("tag:yaml.org,2002:null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
     ):
         StrictSafeLoader.add_implicit_resolver(tag, re.compile(pattern), list(first))
-    # decimal only: "010" is ten (SafeConstructor would read it as octal 8)
-    StrictSafeLoader.add_constructor("tag:yaml.org,2002:int", lambda loader, node: int(loader.construct_scalar(node), 10))
+    # decimal only, also under an explicit tag ("!!int 0x10", "!!float 1:30" are errors, not numbers):
+    # "010" is ten (SafeConstructor would read it as octal 8)
+    StrictSafeLoader.add_constructor("tag:yaml.org,2002:int", _decimal_constructor(int))
+    StrictSafeLoader.add_constructor("tag:yaml.org,2002:float", _decimal_constructor(float))
     _LOADERS["loader"] = StrictSafeLoader
     return StrictSafeLoader
+
+
+_INT_RE = re.compile(r"^[-+]?[0-9]+$")
+#: Digits of an integer read exactly; a longer one is read as a float (Python refuses to convert
+#: more than 4300 digits, and no parameter needs them).
+_MAX_INT_DIGITS = 400
+
+
+def _decimal_constructor(kind):
+    """The YAML constructor of ``!!int`` (``kind=int``) or ``!!float``: decimal text only (:data:`FLOAT_RE`)."""
+    import yaml
+
+    def construct(loader, node):
+        text = str(loader.construct_scalar(node)).strip()
+        if kind is int and _INT_RE.match(text):
+            return int(text, 10) if len(text) <= _MAX_INT_DIGITS else float(text)
+        if kind is float and FLOAT_RE.match(text):
+            return float(text)
+        what = "a decimal integer" if kind is int else "a decimal number"
+        raise yaml.constructor.ConstructorError(None, None, f"{short(text)} is not {what}", node.start_mark)
+
+    return construct
 
 
 def _refuse_aliases(text: str) -> None:

@@ -92,12 +92,15 @@ def _numeric(name: str, x) -> np.ndarray:
     dates, strings and objects are refused (a silent conversion would be wrong but plausible)."""
     if isinstance(x, (bool, np.bool_)):
         raise InputError(f"{name} must be a number, got a boolean")
+    if np.ma.is_masked(x):  # np.asarray would drop the mask and compute the hidden values
+        raise InputError(f"{name} has masked values; fill or remove them first")
     try:
         a = np.asarray(x)
     except (TypeError, ValueError):  # ragged lists and the like
         raise InputError(f"{name} must be numeric, got {_short(x)}") from None
     if a.dtype.kind in "fiu":
-        return a.astype(np.float64, copy=False)
+        with np.errstate(over="ignore"):  # float128 beyond float64: inf, then "must be finite"
+            return a.astype(np.float64, copy=False)
     what = {"b": "booleans", "c": "complex numbers", "M": "dates", "m": "time differences", "U": "strings", "S": "bytes"}
     raise InputError(f"{name} must be real numbers (int or float), got {what.get(a.dtype.kind, f'dtype {a.dtype}')}")
 
@@ -252,9 +255,13 @@ def _classify_chunk(mp, mt, v, phip, phit, p: Params, r_m):
     return ctype, label, alt, prob
 
 
-def _default_params() -> Params:
-    """The default parameter set, loaded once per process."""
+def _default_params(params=None) -> Params:
+    """``params``, or the default parameter set (loaded once per process) when it is None."""
     global _DEFAULT
+    if params is not None:
+        if not isinstance(params, Params):
+            raise TypeError(f"params must be a Params (dustmap.load_params(...)), got {_short(params)}")
+        return params
     if _DEFAULT is None:
         _DEFAULT = load_params()
     return _DEFAULT
@@ -297,13 +304,15 @@ def as_floats(args):
 
 
 def check_r_m(r_m) -> None:
-    """An ``r_m`` override must be a finite number >= 1."""
+    """An ``r_m`` override must be a finite real number >= 1 (a scalar; not a boolean)."""
+    x = r_m[()] if isinstance(r_m, np.ndarray) and r_m.ndim == 0 else r_m
+    ok = isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_))
     try:
-        ok = bool(np.isfinite(r_m) and r_m >= 1)
-    except TypeError:
+        ok = ok and bool(np.isfinite(x) and x >= 1)
+    except (TypeError, OverflowError):  # an int beyond float
         ok = False
     if not ok:
-        raise InputError(f"r_m must be a finite number >= 1, got {r_m!r}")
+        raise InputError(f"r_m must be a finite number >= 1, got {_short(r_m)}")
 
 
 def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | None = None) -> Classification:
@@ -334,7 +343,7 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     InputError
         For non-positive, non-finite or out-of-range input.
     """
-    p = _default_params() if params is None else params
+    p = _default_params(params)
     if r_m is not None:
         check_r_m(r_m)
     one = as_floats((m1, m2, v, phi1, phi2))

@@ -88,7 +88,7 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
     that the temporaries stay in cache.  Products have the input's shape
     (``mass`` and ``phi`` with a trailing axis of length 3).
     """
-    p = _default_params() if params is None else params
+    p = _default_params(params)
     one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path
         if r_m is not None:

@@ -25,6 +25,7 @@ from .classify import (
     Classification,
     InputError,
     _default_params,
+    _numeric,
     _raise_bad,
     check_r_m,
     validate_inputs,
@@ -86,7 +87,7 @@ class Pairs:
     """
 
     def __init__(self, m1, m2, phi1, phi2, params: Params | None = None, r_m: float | None = None):
-        p = _default_params() if params is None else params
+        p = _default_params(params)
         if r_m is not None:
             check_r_m(r_m)
         m1, m2, _, phi1, phi2 = validate_inputs(m1, m2, 1.0, phi1, phi2)
@@ -113,10 +114,7 @@ class Pairs:
         return Classification(p_frag=float(self.params.p_frag_b1), **fields, **self._static)
 
     def _velocity(self, v) -> np.ndarray:
-        try:
-            a = np.asarray(v, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise InputError(f"v must be numeric, got {v!r}") from None
+        a = _numeric("v", v)  # as classify: booleans, strings, dates, objects are refused
         try:
             ok = np.broadcast_shapes(a.shape, self.shape) == self.shape
         except ValueError:
@@ -146,11 +144,26 @@ class Pairs:
         v = self._velocity(v)
         if out is None:
             out = self.empty()
-        elif not isinstance(out, Classification) or out.mp is not self._static["mp"]:
-            raise ValueError("out must be a Classification made by this Pairs object (Pairs.empty() or Pairs.classify())")
+        else:
+            self._check_out(out)
         out.v[...] = v
         self._table.classify(out.v.reshape(-1), *(getattr(out, k).reshape(-1) for k in ("label", "alt_label", "p_label", "growth", "alt_growth")))
         return out
+
+    def _check_out(self, out) -> None:
+        """``out`` must be a Classification of this object whose velocity-dependent arrays can take the result
+        in place (a replaced array of another shape, dtype or layout would be filled partly or not at all)."""
+        if not isinstance(out, Classification) or out.mp is not self._static["mp"]:
+            raise ValueError("out must be a Classification made by this Pairs object (Pairs.empty() or Pairs.classify())")
+        for k in _V_FIELDS:
+            a = getattr(out, k)
+            if not (
+                isinstance(a, np.ndarray) and a.shape == self.shape and a.dtype == _V_DTYPES[k]
+                and a.flags.c_contiguous and a.flags.writeable
+            ):
+                raise ValueError(
+                    f"out.{k} must be a writeable C-contiguous {np.dtype(_V_DTYPES[k])} array of shape {self.shape}"
+                )
 
     def outcome(self, v) -> Outcome:
         """Classification and products at velocities ``v``: what :func:`dustmap.outcome` returns."""

@@ -59,6 +59,9 @@ SCHEMA = "dustmap-params/1"
 #: Name of the default parameter set.
 DEFAULT_SET = "guettler2010"
 _SET_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+#: Most vertices of the Exp 18 polygon (the paper's has 6): bounds the one-line check (quadratic in
+#: the vertices) and the cost of every light pC collision (linear in them).
+MAX_VERTICES = 1000
 _PY_TYPE = {"float": float, "floats": tuple, "choice": str}
 
 
@@ -199,9 +202,9 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
     if spec.kind == "floats":
         if not isinstance(value, (list, tuple)):
             raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {short(value)}")
+        if not 3 <= len(value) <= MAX_VERTICES:
+            raise ParameterError(f"{where}: parameter '{key}' needs 3 to {MAX_VERTICES} vertices, got {len(value)}")
         vals = tuple(_coerce_float(key, x, where) for x in value)
-        if len(vals) < 3:
-            raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
         for x in vals:
             _check_bounds(key, x, spec.bounds, where)
         return vals

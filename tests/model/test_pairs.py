@@ -93,7 +93,7 @@ def test_out_is_filled_in_place(params):
     assert not out.mp.flags.writeable  # shared velocity-independent fields are read-only
 
 
-@pytest.mark.parametrize("bad, message", [(-1.0, "v must be > 0 cm/s"), (np.nan, "v must be finite"), (1e31, "lies outside the supported range"), ("fast", "v must be numeric")])
+@pytest.mark.parametrize("bad, message", [(-1.0, "v must be > 0 cm/s"), (np.nan, "v must be finite"), (1e31, "lies outside the supported range"), ("fast", "v must be real numbers")])
 def test_bad_velocity(params, bad, message):
     pairs = Pairs([1e-3, 1.0], [2e-3, 1e3], 0.15, 0.64, params)
     v = np.array([1.0, bad], dtype=object if isinstance(bad, str) else float)

@@ -79,7 +79,7 @@ def test_user_file_round_trip(tmp_path):
         ("phi_c", 1.5, "parameter 'phi_c' must lie in [0.05, 0.95], got 1.5"),
         ("r_m", 0.5, "parameter 'r_m' must lie in [1, 100000], got 0.5"),
         ("s2_phi", "max", "parameter 's2_phi' must be one of"),
-        ("exp18_polygon_v", [1.0, 2.0], "needs at least 3 vertices"),
+        ("exp18_polygon_v", [1.0, 2.0], "needs 3 to 1000 vertices"),
         ("E0", True, "parameter 'E0' must be a number"),
         ("a0", {"unit": "cm"}, "mapping without 'value'"),
         ("a0", _DELETE, "missing parameter key 'a0'"),
