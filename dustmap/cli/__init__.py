@@ -10,8 +10,10 @@ parsing).  A command's module is imported only when that command runs, so
 
 from __future__ import annotations
 
+import errno
 import importlib
 import signal
+import sys
 import threading
 
 import click
@@ -34,16 +36,31 @@ class _LazyGroup(click.Group):
     }
 
     def invoke(self, ctx):
-        """Run the command; Ctrl-C exits 130 and SIGTERM 143, after every ``with`` block has cleaned up."""
+        """Run the command; Ctrl-C exits 130, SIGTERM 143 and SIGHUP 129, after every ``with`` block has
+        cleaned up.  Every error is one line; a failed write to stdout (a full disk) is an error, not a traceback."""
+        from .common import one_line, silence_stdout
+
         with _terminate_as_exception():
             try:
-                return super().invoke(ctx)
+                result = super().invoke(ctx)
+                if sys.stdout is not None:
+                    sys.stdout.flush()  # a write error shows now, not as "Exception ignored" at exit
+                return result
             except KeyboardInterrupt:
                 click.echo("Interrupted", err=True)
                 ctx.exit(130)
-            except _Terminated:
-                click.echo("Terminated", err=True)
-                ctx.exit(143)
+            except _Terminated as exc:
+                click.echo(_SIGNALS[exc.signum][0], err=True)
+                ctx.exit(_SIGNALS[exc.signum][1])
+            except click.ClickException as exc:
+                exc.message = one_line(exc.message)
+                raise
+            except OSError as exc:
+                if exc.errno == errno.EPIPE:
+                    raise  # click's: a closed pipe (| head) ends quietly with status 1
+                silence_stdout()
+                where = exc.filename if exc.filename is not None else "stdout"
+                raise click.ClickException(one_line(f"{where}: cannot write output ({exc.strerror or exc.__class__.__name__})")) from None
 
     def make_context(self, info_name, args, parent=None, **extra):
         """Usage errors of the group itself (unknown command or option) as one ``Error:`` line."""
@@ -76,25 +93,39 @@ class _LazyGroup(click.Group):
 
 
 class _Terminated(BaseException):
-    """SIGTERM, raised where the process is, so that temporary files are removed on the way out."""
+    """SIGTERM or SIGHUP, raised where the process is, so that temporary files are removed on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+#: Signals that end a command like Ctrl-C does (cleaning up), with their message and exit status 128 + n.
+_SIGNALS = {signal.SIGTERM: ("Terminated", 143)}
+if hasattr(signal, "SIGHUP"):  # the terminal went away (a closed ssh session)
+    _SIGNALS[signal.SIGHUP] = ("Hangup", 129)
 
 
 class _terminate_as_exception:
-    """While active (main thread only), SIGTERM raises :class:`_Terminated` instead of killing the process."""
+    """While active (main thread only), SIGTERM and SIGHUP raise :class:`_Terminated` instead of killing the process."""
 
     def __enter__(self):
-        self.old = None
+        self.old = {}
         if threading.current_thread() is threading.main_thread():
-            self.old = signal.signal(signal.SIGTERM, self._raise)
+            for signum in _SIGNALS:
+                previous = signal.getsignal(signum)
+                if signum == getattr(signal, "SIGHUP", None) and previous == signal.SIG_IGN:
+                    continue  # nohup: a hangup is to be ignored
+                self.old[signum] = signal.signal(signum, self._raise)
         return self
 
     @staticmethod
     def _raise(signum, frame):
-        raise _Terminated()
+        raise _Terminated(signum)
 
     def __exit__(self, *exc):
-        if self.old is not None:
-            signal.signal(signal.SIGTERM, self.old)
+        for signum, old in self.old.items():
+            signal.signal(signum, old)
         return False
 
 

@@ -39,7 +39,7 @@ def collision_command(name: str):
 
 def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet):
     """Check the options of a collision command; run a batch, or return (values, params) of one collision."""
-    from .common import effective_params, parse_values
+    from .common import effective_params, parse_values, require_stdout
 
     parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
     if jsonl and fmt not in (None, "json"):
@@ -50,6 +50,8 @@ def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path
     if input_path is not None and fmt == "table":
         raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
     params = effective_params(params_path, set_items, r_m)
+    if input_path is None or output in (None, "-"):
+        require_stdout()
     if input_path is not None:
         run_batch(kind, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m)
         return None

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import errno
 import math
+import sys
 
 import click
 
-from .common import CONTEXT, Command, params_options
+from .common import CONTEXT, Command, Decimal, one_line, params_options, silence_stdout
 
 __all__ = ["check_cmd"]
 
@@ -26,7 +28,7 @@ def _rtol(ctx, param, value):
 @click.command("check", cls=Command, context_settings=CONTEXT)
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @params_options
-@click.option("--rtol", type=float, default=1e-9, show_default=True, callback=_rtol,
+@click.option("--rtol", type=Decimal(), default=1e-9, show_default=True, callback=_rtol,
               help="Relative tolerance for numbers: |stored - now| <= rtol * max(|stored|, |now|).")
 @click.option("--max-lines", type=click.IntRange(min=0), default=100, show_default=True, metavar="N",
               help="Differing records listed (all are counted).")
@@ -56,15 +58,27 @@ def check_cmd(file, params_path, set_items, r_m, rtol, max_lines, chunk_size):
     try:
         report = check_file(file, given, rtol, chunk_size, max_lines)
     except CheckError as exc:
-        raise _Unusable(" ".join(str(exc).split())) from None
+        raise _Unusable(one_line(exc)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise _Unusable(f"{file}: cannot read ({getattr(exc, 'strerror', None) or exc.__class__.__name__})") from None
-    if report.params_note:
-        click.echo(report.params_note)
+    try:
+        _print_report(report)
+    except OSError as exc:
+        if exc.errno == errno.EPIPE:
+            raise
+        silence_stdout()
+        raise _Unusable(f"stdout: cannot write the report ({exc.strerror or exc.__class__.__name__})") from None
+    raise SystemExit(0 if report.ok else 1)
+
+
+def _print_report(report) -> None:
+    for note in ([report.params_note] if report.params_note else []) + report.notes:
+        click.echo(note)
     for d in report.differences:
         click.echo(d.line())
     hidden = report.differing - len(report.differences)
     if hidden > 0:
         click.echo(f"... and {hidden} more differing records")
     click.echo(report.summary())
-    raise SystemExit(0 if report.ok else 1)
+    if sys.stdout is not None:
+        sys.stdout.flush()

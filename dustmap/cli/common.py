@@ -17,6 +17,8 @@ import sys
 
 import click
 
+from ..io.yamlfile import parse_number as _decimal
+from ..io.yamlfile import short
 from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options
 
 __all__ = [
@@ -31,6 +33,10 @@ __all__ = [
     "effective_params",
     "parse_values",
     "is_number",
+    "parse_number",
+    "one_line",
+    "Decimal",
+    "require_stdout",
     "print_json",
     "console",
     "stderr_isatty",
@@ -44,10 +50,20 @@ COMMAND_CONTEXT = {**CONTEXT, "ignore_unknown_options": True}
 VALUE_NAMES = ("m1", "m2", "v", "phi1", "phi2")
 
 
+def one_line(text) -> str:
+    """``text`` as one line: runs of whitespace (newlines too) become one space, other control
+    characters are escaped (a file name or a header cell may hold a newline, a NUL or an ESC)."""
+    text = " ".join(str(text).split())
+    return text if text.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class OneLineUsageError(click.ClickException):
     """A usage error shown as a single ``Error: ...`` line (exit code 2, as click's)."""
 
     exit_code = 2
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
 
 
 class Command(click.Command):
@@ -68,8 +84,7 @@ def fail(exc: Exception) -> click.ClickException:
 
     numpy >= 2 reprs scalars as ``np.float64(nan)``; show them as ``nan``.
     """
-    msg = _NP_SCALAR_REPR.sub(r"\1", " ".join(str(exc).split()))
-    return click.ClickException(msg)
+    return click.ClickException(one_line(_NP_SCALAR_REPR.sub(r"\1", str(exc))))
 
 
 def library_errors() -> tuple[type[Exception], ...]:
@@ -83,6 +98,22 @@ def library_errors() -> tuple[type[Exception], ...]:
 # ---------------------------------------------------------------------------
 # --params / --set / --rm
 # ---------------------------------------------------------------------------
+class Decimal(click.ParamType):
+    """A number option read like every number dustmap reads (:func:`parse_number`: ``1e-3``,
+    ``.5``; not ``1_000`` or full-width digits); ``nan`` and ``inf`` are kept, for the callback
+    to name them as not finite."""
+
+    name = "float"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, float):
+            return value
+        number = parse_number(str(value))
+        if number is None:
+            self.fail(f"{short(str(value))} is not a number", param, ctx)
+        return number
+
+
 def _check_rm(ctx, param, value):
     if value is None:
         return None
@@ -102,7 +133,7 @@ def params_options(f):
     f = click.option(
         "--rm",
         "r_m",
-        type=float,
+        type=Decimal(),
         default=None,
         callback=_check_rm,
         metavar="R",
@@ -146,12 +177,18 @@ def effective_params(params_path, set_items, r_m):
 # ---------------------------------------------------------------------------
 # positional values
 # ---------------------------------------------------------------------------
+def parse_number(s: str) -> float | None:
+    """A positional value or option as a float, or None: decimal numbers only
+    (:func:`dustmap.io.yamlfile.parse_number`), and the words ``nan``/``inf``/``infinity``
+    (read as floats, so that the library names them as not finite)."""
+    number = _decimal(s)
+    if number is None and s.strip().lstrip("+-").lower() in ("nan", "inf", "infinity"):
+        number = float(s)
+    return number
+
+
 def is_number(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
+    return parse_number(s) is not None
 
 
 def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
@@ -168,10 +205,10 @@ def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
         raise OneLineUsageError(f"expected 5 values M1 M2 V PHI1 PHI2{hint}, got {len(values)}")
     out = []
     for name, s in zip(VALUE_NAMES, values):
-        try:
-            out.append(float(s))
-        except ValueError:
-            raise OneLineUsageError(f"{name} must be a number, got {s!r}") from None
+        number = parse_number(s)
+        if number is None:  # "1_000" and "１" are floats to Python, not numbers to dustmap
+            raise OneLineUsageError(f"{name} must be a number, got {short(s)}")
+        out.append(number)
     try:
         validate_inputs(*out)  # scalar check: messages without array indices
     except InputError as exc:
@@ -182,6 +219,13 @@ def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
 # ---------------------------------------------------------------------------
 # output
 # ---------------------------------------------------------------------------
+def require_stdout() -> None:
+    """A result that goes to stdout needs one: with stdout closed (``>&-``) it would be lost
+    while the command reports success."""
+    if sys.stdout is None:
+        raise click.ClickException("stdout: cannot write output (it is closed)")
+
+
 def print_json(obj, compact: bool = False) -> None:
     click.echo(json.dumps(obj, allow_nan=False, indent=None if compact else 2))
 

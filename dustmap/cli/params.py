@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ..model.params import PARAMETERS, available_params, params_path
-from .common import CONTEXT, Command, OneLineUsageError, params_options, print_json, resolve_params
+from .common import CONTEXT, Command, OneLineUsageError, params_options, print_json, require_stdout, resolve_params
 
 __all__ = ["params_cmd"]
 
@@ -32,6 +32,7 @@ def params_cmd(params_path, set_items, r_m, list_sets, fmt):
       dustmap params --set epsilon=0.2 --format json
       dustmap params --params my_set.yaml
     """
+    require_stdout()
     if list_sets:
         if params_path or set_items or r_m is not None:
             raise OneLineUsageError("--list takes no other option")

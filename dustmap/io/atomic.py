@@ -16,21 +16,58 @@ Conventions:
 * a symbolic link is followed: the file it points to is replaced, the link
   stays a link;
 * an existing output that is not a regular file (``/dev/stdout``, a FIFO, a
-  character device) is written directly, since it cannot be replaced.
+  character device) is written directly, since it cannot be replaced;
+* the temporary file is ``.NAME.xxxxxxxx.tmp``, with NAME cut to
+  :data:`TMP_NAME_BYTES` bytes (an output name near the file system's limit
+  of 255 bytes must still get a temporary name);
+* creating, renaming and removing the temporary file are not interrupted:
+  SIGINT, SIGTERM and SIGHUP arriving then are held until the step is done
+  (:func:`signals_deferred`), so a second Ctrl-C during the cleanup cannot
+  leave the temporary file behind.  Only SIGKILL (or a crash of the machine)
+  can: then a hidden ``.NAME.xxxxxxxx.tmp`` stays beside the output.
 
 This module is a leaf (no dustmap imports).
 """
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
+import signal
 import stat
 import tempfile
 from pathlib import Path
 from typing import IO
 
-__all__ = ["AtomicOutput", "new_file_mode"]
+__all__ = ["AtomicOutput", "new_file_mode", "signals_deferred", "TMP_NAME_BYTES"]
+
+#: Bytes of the output's name kept in the temporary file's name (NAME_MAX is 255 on most file systems).
+TMP_NAME_BYTES = 200
+_DEFERRED = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+@contextlib.contextmanager
+def signals_deferred():
+    """Hold SIGINT, SIGTERM and SIGHUP while the block runs; they are delivered when it ends.
+
+    For the short steps that must not be cut in half (create the temporary
+    file and remember its name; rename it; remove it).  A no-op where
+    ``signal.pthread_sigmask`` does not exist (Windows).
+    """
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _tmp_prefix(name: str) -> str:
+    raw = os.fsencode(name)
+    return "." + (name if len(raw) <= TMP_NAME_BYTES else os.fsdecode(raw[:TMP_NAME_BYTES])) + "."
 
 
 def new_file_mode() -> int:
@@ -86,12 +123,17 @@ class AtomicOutput:
         if st is not None and not os.access(self.target, os.W_OK):
             raise PermissionError(13, "Permission denied", str(self.output))
         self._mode = stat.S_IMODE(st.st_mode) if st is not None else new_file_mode()
-        fd, self._tmp = tempfile.mkstemp(prefix=f".{self.target.name}.", suffix=".tmp", dir=self.target.parent)
-        self.path = self._tmp
-        if self.open_file:
-            self.file = os.fdopen(fd, "wb") if self.binary else io.open(fd, "w", encoding="utf-8", newline="\n")
-        else:
-            os.close(fd)
+        try:
+            with signals_deferred():  # the file exists only with its name remembered
+                fd, self._tmp = tempfile.mkstemp(prefix=_tmp_prefix(self.target.name), suffix=".tmp", dir=self.target.parent)
+                self.path = self._tmp
+                if self.open_file:
+                    self.file = os.fdopen(fd, "wb") if self.binary else io.open(fd, "w", encoding="utf-8", newline="\n")
+                else:
+                    os.close(fd)
+        except BaseException:  # a held signal arrives here: __exit__ will not run, so clean up now
+            self.discard()
+            raise
         return self
 
     def commit(self) -> None:
@@ -99,23 +141,25 @@ class AtomicOutput:
         if self.file is not None:
             self.file.close()
         if self._tmp is not None:
-            os.chmod(self._tmp, self._mode)
-            os.replace(self._tmp, self.target)
-            self._tmp = None
+            with signals_deferred():
+                os.chmod(self._tmp, self._mode)
+                os.replace(self._tmp, self.target)
+                self._tmp = None
 
     def discard(self) -> None:
-        """Close and remove the temporary file (called on any exception)."""
-        try:
-            if self.file is not None:
-                self.file.close()
-        except OSError:
-            pass
-        if self._tmp is not None:
+        """Close and remove the temporary file (called on any exception; not interrupted)."""
+        with signals_deferred():
             try:
-                os.unlink(self._tmp)
+                if self.file is not None:
+                    self.file.close()
             except OSError:
                 pass
-            self._tmp = None
+            if self._tmp is not None:
+                try:
+                    os.unlink(self._tmp)
+                except OSError:
+                    pass
+                self._tmp = None
 
     def __exit__(self, exc_type, exc, tb) -> bool:
         if exc_type is None:

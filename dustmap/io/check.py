@@ -64,10 +64,11 @@ class CheckReport:
     differing: int = 0
     differences: list[Difference] = field(default_factory=list)
     params_note: str | None = None
+    notes: list[str] = field(default_factory=list)  # differences of the whole file (e.g. an .npz legend)
 
     @property
     def ok(self) -> bool:
-        return self.differing == 0 and self.params_note is None
+        return self.differing == 0 and self.params_note is None and not self.notes
 
     def summary(self) -> str:
         from .. import __version__

@@ -6,6 +6,7 @@ import csv
 import io
 import os
 import re
+import stat
 from typing import Iterator
 
 import numpy as np
@@ -41,18 +42,22 @@ class CsvReader(BatchReader):
         self._stream = stream
         self._reader = None
         self._line = 0
+        self._regular = False
         if stream is None:
             try:
-                self.total = os.path.getsize(source)
+                st = os.stat(source)
             except OSError:
-                self.total = None
+                st = None
+            self._regular = st is not None and stat.S_ISREG(st.st_mode)
+            self.total = st.st_size if self._regular else None
 
     def _err(self, msg: str) -> BatchInputError:
         return BatchInputError(f"{self.source}: {msg}")
 
     def capacity(self) -> int | None:
-        """An upper bound of the number of data rows (the number of lines), or None for stdin."""
-        if self._stream is not None:
+        """An upper bound of the number of data rows (the number of lines), or None for stdin and
+        anything else that can be read only once (a FIFO, ``/dev/stdin``, a process substitution)."""
+        if self._stream is not None or not self._regular:
             return None
         fh, _ = self._open_binary()
         count = 0
@@ -184,8 +189,8 @@ class CsvReader(BatchReader):
             return values
         except (ValueError, TypeError):
             k = _first_unparsable(col)
-            val = col[k].strip()
-            what = "empty value" if not val else f"{short(val)} is not a number"
+            val = col[k].strip(" \t")  # the blanks a cell may have; others (NBSP, VT) stay visible
+            what = "empty value" if not val.strip() else f"{short(val)} is not a number"
             raise self._err(f"row {start + k} (line {lines[k]}): column '{name}': {what}") from None
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import stat
 import zipfile
 import zlib
 from typing import Iterator
@@ -18,6 +20,15 @@ __all__ = ["NpzReader"]
 _ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError, ValueError, zlib.error)
 
 
+def _zip_problem(exc: BaseException) -> str:
+    """What a zipfile error says about the archive, in a few words."""
+    if isinstance(exc, NotImplementedError):
+        return "an array uses a compression method this Python cannot read (use np.savez or np.savez_compressed)"
+    if isinstance(exc, RuntimeError):
+        return "an array is encrypted"
+    return f"corrupt .npz file ({exc.__class__.__name__})"
+
+
 class NpzReader(BatchReader):
     """Read the five arrays of an .npz file member by member, chunk by chunk."""
 
@@ -32,25 +43,41 @@ class NpzReader(BatchReader):
     def _open(self):
         """The open archive, the member handles of :attr:`names`, their dtypes and the row count."""
         try:
+            st = os.stat(self.source)
+        except FileNotFoundError:
+            raise self._err("input file not found") from None
+        except OSError as exc:
+            raise self._err(f"cannot open input file ({exc.strerror or exc.__class__.__name__})") from None
+        if stat.S_ISDIR(st.st_mode):
+            raise self._err("is a directory, not an input file")
+        if not stat.S_ISREG(st.st_mode):  # zipfile reads /dev/zero to its (never) end, a FIFO has no directory
+            raise self._err("not a regular file; an .npz input must be a file (zip archives are read from their end)")
+        try:
             zf = zipfile.ZipFile(self.source)
         except FileNotFoundError:
             raise self._err("input file not found") from None
-        except IsADirectoryError:
-            raise self._err("is a directory, not an input file") from None
         except (zipfile.BadZipFile, OSError, ValueError):
             raise self._err("not a valid .npz file") from None
         handles = []
         try:
-            members = {n[:-4]: n for n in zf.namelist() if n.endswith(".npy")}
+            names = [n for n in zf.namelist() if n.endswith(".npy")]
+            members = {n[:-4]: n for n in names}
+            twice = sorted(m for m in members if m in self.names and names.count(members[m]) > 1)
+            if twice:  # which one numpy.load reads is an accident of the zip directory
+                raise self._err(f"array '{twice[0]}' appears more than once in the archive")
             missing = [c for c in self.names if c not in members]
             if missing:
                 found = clip(", ".join(sorted(members)) or "(none)", 200)
                 raise self._err(f"missing array{'s' if len(missing) > 1 else ''} {', '.join(missing)} (found: {found})")
             dtypes, n = [], None
             for name in self.names:
-                fh = zf.open(members[name])
+                info = zf.getinfo(members[name])
+                fh = zf.open(info)
                 handles.append(fh)
                 shape, dtype = self._header(fh, name)
+                held = info.file_size - fh.tell()  # bytes of data the member holds, by its zip header
+                if shape[0] * dtype.itemsize > held:  # a header promising more rows than the member has
+                    raise self._err(f"array '{name}' is truncated: its header says {shape[0]} rows, it holds {max(held, 0) // max(dtype.itemsize, 1)}")
                 if n is None:
                     n = shape[0]
                 elif shape[0] != n:
@@ -61,7 +88,7 @@ class NpzReader(BatchReader):
                 fh.close()
             zf.close()
             if isinstance(exc, _ZIP_ERRORS) and not isinstance(exc, BatchInputError):
-                raise self._err(f"corrupt .npz file ({exc.__class__.__name__})") from None
+                raise self._err(_zip_problem(exc)) from None
             raise
         return zf, handles, dtypes, n
 
@@ -91,7 +118,7 @@ class NpzReader(BatchReader):
         except BatchInputError:
             raise
         except _ZIP_ERRORS as exc:
-            raise self._err(f"corrupt .npz file ({exc.__class__.__name__})") from None
+            raise self._err(_zip_problem(exc)) from None
         finally:
             for fh in handles:
                 fh.close()
@@ -120,5 +147,7 @@ class NpzReader(BatchReader):
         if dtype.hasobject or dtype.kind not in ("fiu" if name in REQUIRED else "fiub"):
             raise self._err(f"array '{name}' has dtype {short(str(dtype))}; expected numbers")
         if len(shape) != 1:
-            raise self._err(f"array '{name}' must be 1-D, got shape {shape}")
+            raise self._err(f"array '{name}' must be 1-D, got shape {short(shape)}")
+        if not (isinstance(shape[0], int) and shape[0] >= 0):
+            raise self._err(f"array '{name}' has an invalid shape {short(shape)}")
         return shape, dtype

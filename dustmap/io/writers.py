@@ -26,7 +26,7 @@ from typing import IO
 
 import numpy as np
 
-from .atomic import AtomicOutput
+from .atomic import AtomicOutput, signals_deferred
 from .batch import BatchInputError, Chunk
 from .columns import CLASSIFY_COLUMNS, INPUT_COLUMNS, OUTCOME_COLUMNS, LEGENDS, classify_columns, outcome_columns
 from .meta import CSV_META_PREFIX, meta, meta_json
@@ -224,8 +224,15 @@ class _Spool:
 
     def __init__(self, layout, where: str | None):
         self.layout = layout
-        self.dir = tempfile.TemporaryDirectory(prefix=".dustmap-spool-", dir=where)
-        self.files = {name: open(os.path.join(self.dir.name, name), "wb") for name, _ in layout}
+        with signals_deferred():  # the folder exists only with its name remembered
+            self.dir = tempfile.TemporaryDirectory(prefix=".dustmap-spool-", dir=where)
+        self.files = {}
+        try:
+            for name, _ in layout:
+                self.files[name] = open(os.path.join(self.dir.name, name), "wb")
+        except BaseException:
+            self.cleanup()
+            raise
         self.dtypes = dict(layout)
         self.n = 0
 
@@ -279,12 +286,17 @@ class open_writer:
             except OSError as exc:
                 raise BatchInputError(f"{self.output}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
             fh = self._atomic.file
-        if self.fmt == "csv":
-            self.writer = CsvWriter(fh, self.spec)
-        elif self.fmt in ("json", "jsonl"):
-            self.writer = JsonWriter(fh, self.spec, lines=self.fmt == "jsonl")
-        else:
-            self.writer = NpzWriter(fh, self.spec, self.capacity, str(self._atomic.target.parent))
+        try:
+            if self.fmt == "csv":
+                self.writer = CsvWriter(fh, self.spec)
+            elif self.fmt in ("json", "jsonl"):
+                self.writer = JsonWriter(fh, self.spec, lines=self.fmt == "jsonl")
+            else:
+                self.writer = NpzWriter(fh, self.spec, self.capacity, str(self._atomic.target.parent))
+        except BaseException:  # __exit__ runs only after a successful __enter__
+            if self._atomic is not None:
+                self._atomic.discard()
+            raise
         return self.writer
 
     def __exit__(self, exc_type, exc, tb):
@@ -292,12 +304,14 @@ class open_writer:
             if exc_type is None:
                 self.writer.close()
         except BaseException:  # a failed close (full disk, interrupt): nothing is kept
-            self.writer.abort()
-            if self._atomic is not None:
-                self._atomic.discard()
+            with signals_deferred():
+                self.writer.abort()
+                if self._atomic is not None:
+                    self._atomic.discard()
             raise
         if exc_type is not None:
-            self.writer.abort()
+            with signals_deferred():
+                self.writer.abort()
         if self._atomic is not None:
             self._atomic.__exit__(exc_type, exc, tb)
         else:
