@@ -37,6 +37,7 @@ import os
 import signal
 import stat
 import tempfile
+import threading
 from pathlib import Path
 from typing import IO
 
@@ -52,17 +53,26 @@ def signals_deferred():
     """Hold SIGINT, SIGTERM and SIGHUP while the block runs; they are delivered when it ends.
 
     For the short steps that must not be cut in half (create the temporary
-    file and remember its name; rename it; remove it).  A no-op where
-    ``signal.pthread_sigmask`` does not exist (Windows).
+    file and remember its name; rename it; remove it).  The signals' handlers
+    are replaced by one that only notes them, and the noted signals are raised
+    again, to their own handlers, after the block (Python runs handlers in the
+    main thread only, so a thread mask would not do: a progress-bar thread
+    would still take the signal).  Outside the main thread, a no-op.
     """
-    if not hasattr(signal, "pthread_sigmask"):
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED)
+    held: list[int] = []
+    old = {}
     try:
+        for signum in _DEFERRED:
+            old[signum] = signal.signal(signum, lambda n, frame: held.append(n))
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for signum, handler in old.items():
+            signal.signal(signum, handler)
+        for signum in held:
+            signal.raise_signal(signum)
 
 
 def _tmp_prefix(name: str) -> str:
