@@ -25,7 +25,6 @@ __all__ = ["CheckError", "Difference", "CheckReport", "check_file", "DEFAULT_RTO
 
 #: Default relative tolerance for numbers.
 DEFAULT_RTOL = 1e-9
-_META_KEYS = ("schema", "dustmap", "params")
 _KIND_OF = {schema: kind for kind, schema in SCHEMAS.items()}
 
 
@@ -85,12 +84,15 @@ def _close(a: float, b: float, rtol: float) -> bool:
 
 
 def compare_values(stored, now, rtol: float, path: str = "") -> list[tuple[str, Any, Any]]:
-    """The differing leaves of two JSON values: numbers to ``rtol``, everything else exactly."""
+    """The differing leaves of two JSON values: numbers to ``rtol``, everything else exactly.
+
+    The meta keys count too: ``now`` is regenerated with the meta of the
+    file's first record, so a record claiming another parameter set or schema
+    than the first one differs.
+    """
     if isinstance(stored, dict) and isinstance(now, dict):
         out = []
         for k in sorted(set(stored) | set(now), key=lambda k: (k not in now, k)):
-            if k in _META_KEYS and not path:
-                continue
             out += compare_values(stored.get(k), now.get(k), rtol, f"{path}.{k}" if path else k)
         return out
     if isinstance(stored, list) and isinstance(now, list):

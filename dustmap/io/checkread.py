@@ -14,18 +14,19 @@ from pathlib import Path
 
 import numpy as np
 
-from .batch import Chunk
+from .batch import BatchInputError, Chunk
 from .check import CheckError, CheckReport, Difference, _close, compare_values, kind_of, resolve_params
 from .columns import INPUT_COLUMNS
 from .meta import CSV_META_PREFIX, read_csv_meta
+from .yamlfile import parse_number
 
 __all__ = ["FORMATS", "reader_for"]
 
 _SUFFIX = {".json": "json", ".jsonl": "jsonl", ".ndjson": "jsonl", ".csv": "csv", ".npz": "npz"}
-_ROW_INPUT = re.compile(
-    r'"row": (\d+), .*?"input": \{"m1": ([^,]+), "m2": ([^,]+), "v": ([^,]+), "phi1": ([^,]+), "phi2": ([^}]+)\}'
-)
+_INPUT = re.compile(r'"input": \{"m1": ([^,]+), "m2": ([^,]+), "v": ([^,]+), "phi1": ([^,]+), "phi2": ([^}]+)\}')
 _MAX_JSON_BYTES = 1 << 26
+#: Largest ``meta`` member of an .npz read (dustmap writes a few hundred bytes).
+_MAX_META_BYTES = 1 << 20
 
 
 def reader_for(path: Path) -> str:
@@ -35,15 +36,22 @@ def reader_for(path: Path) -> str:
     return fmt
 
 
-def _compute(kind: str, arrays, params):
-    from ..model.classify import classify
+def _compute(kind: str, arrays, params, path, first: int = 1):
+    """The library's result for the stored inputs; a stored input it refuses is named by its record number."""
+    from ..model.classify import InputError, classify, validate_inputs
     from ..model.outcome import outcome
+    from .batch import _first_bad_row
 
     fn = classify if kind in ("classify", "classify-table") else outcome
     try:
         return fn(*arrays, params=params)
-    except ValueError as exc:
-        raise CheckError(f"a stored input cannot be recomputed: {exc}") from None
+    except InputError:
+        k = _first_bad_row(arrays)
+        try:
+            validate_inputs(*(a[k] for a in arrays))
+        except InputError as exc:
+            raise CheckError(f"{path}: record {first + k}: the stored input cannot be recomputed: {exc}") from None
+        raise  # pragma: no cover - the chunk failed for a non-row reason
 
 
 def _add(report: CheckReport, row: int, fields, max_report: int) -> None:
@@ -74,40 +82,48 @@ def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None]) -
     return out
 
 
-def _parse_inputs(lines: list[str]):
-    """Rows and the five inputs of JSON record texts (a regex, json.loads where it does not match)."""
-    rows, values = [], []
-    for line in lines:
-        m = _ROW_INPUT.search(line)
-        if m is not None:
-            rows.append(int(m.group(1)))
-            values.append([float(x) for x in m.groups()[1:]])
-            continue
-        try:
-            rec = json.loads(line)
-            inp = rec["input"]
-            values.append([float(inp[k]) for k in INPUT_COLUMNS])
-            rows.append(rec.get("row"))
-        except (ValueError, KeyError, TypeError):
-            raise CheckError("a record has no 'input' (written with --no-echo?) or is not a dustmap record") from None
-    return rows, np.array(values, dtype=float).reshape(-1, 5).T
+def _parse_inputs(path, lines: list[str], first: int) -> np.ndarray:
+    """The five inputs of JSON record texts (a regex; json.loads where it does not match)."""
+    values = []
+    for k, line in enumerate(lines):
+        m = _INPUT.search(line)
+        got = [parse_number(x) for x in m.groups()] if m is not None else [None]
+        if None in got:
+            try:
+                inp = json.loads(line)["input"]
+                got = [inp[c] for c in INPUT_COLUMNS]
+            except (ValueError, KeyError, TypeError):
+                raise CheckError(
+                    f"{path}: record {first + k} has no 'input' (written with --no-echo?) or is not a dustmap record"
+                ) from None
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in got):
+                raise CheckError(f"{path}: record {first + k}: the stored input is not five numbers")
+        values.append(got)
+    return np.array(values, dtype=float).reshape(-1, 5).T
 
 
 def _json_chunks(path: Path, chunk_rows: int):
-    """Chunks of record texts of a JSON-lines file or a dustmap JSON array (one record per line)."""
-    with open(path, encoding="utf-8") as fh:
-        first = fh.readline()
+    """Chunks of record texts of a JSON-lines file or a dustmap JSON array (one record per line).
+
+    Lines are bounded (:func:`dustmap.io.csvin.bounded_lines`); a JSON array
+    must end with its closing ``]`` (else the file was cut short).
+    """
+    from .csvin import bounded_lines
+
+    with open(path, encoding="utf-8-sig") as fh:
+        lines = bounded_lines(fh, str(path))
+        first = next(lines, "")
         array = first.strip() == "["
-        if not array:
-            fh.seek(0)
-        chunk = []
-        for line in fh:
+        closed = False
+        chunk = [] if array or not first.strip() else [first.strip()]
+        for line in lines:
             text = line.strip()
             if array:
-                text = text.rstrip(",")
-                if text in ("]", ""):
-                    continue
-            elif not text:
+                if closed and text:
+                    raise CheckError(f"{path}: text after the closing ']' of the JSON array")
+                closed = closed or text == "]"
+                text = "" if closed else text.rstrip(",")
+            if not text:
                 continue
             chunk.append(text)
             if len(chunk) >= chunk_rows:
@@ -115,26 +131,38 @@ def _json_chunks(path: Path, chunk_rows: int):
                 chunk = []
         if chunk:
             yield chunk
+        if array and not closed:
+            raise CheckError(f"{path}: the JSON array has no closing ']' (the file was cut short?)")
 
 
 def _check_json_lines(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     report = None
     number = 0
-    for lines in _json_chunks(path, chunk_rows):
-        if report is None:
-            try:
-                head = json.loads(lines[0])
-            except ValueError:
-                raise CheckError(f"{path}: not a dustmap JSON output") from None
-            report = _start_report(path, head, params, "json")
-            meta = {k: head[k] for k in ("schema", "dustmap", "params")}
-        rows, arrays = _parse_inputs(lines)
-        now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, meta, rows)
-        for k, (a, b) in enumerate(zip(lines, now)):
-            number += 1
-            if a != b:
-                _add(report, rows[k] if rows[k] is not None else number, compare_values(json.loads(a), json.loads(b), rtol), max_report)
-        report.records += len(lines)
+    try:
+        for lines in _json_chunks(path, chunk_rows):
+            if report is None:
+                try:
+                    head = json.loads(lines[0])
+                except ValueError:
+                    raise CheckError(f"{path}: not a dustmap JSON output") from None
+                report = _start_report(path, head, params, "json")
+                meta = {k: head[k] for k in ("schema", "dustmap", "params")}
+                numbered = isinstance(head, dict) and "row" in head  # a batch: rows 1, 2, ... in order
+            arrays = _parse_inputs(path, lines, number + 1)
+            rows = list(range(number + 1, number + 1 + len(lines))) if numbered else [None] * len(lines)
+            result = _compute(report.kind, arrays, report.params, path, number + 1)
+            now = _regenerate(report.kind, result, report.params, meta, rows)
+            for a, b in zip(lines, now):
+                number += 1
+                if a != b:
+                    try:
+                        stored = json.loads(a)
+                    except ValueError:
+                        raise CheckError(f"{path}: record {number} is not JSON (the file was cut short or edited?)") from None
+                    _add(report, number, compare_values(stored, json.loads(b), rtol), max_report)
+            report.records += len(lines)
+    except BatchInputError as exc:  # an over-long line
+        raise CheckError(str(exc)) from None
     if report is None:
         raise CheckError(f"{path}: no records")
     return report
@@ -149,25 +177,26 @@ def _start_report(path, head: dict, params, fmt: str) -> CheckReport:
 
 
 def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
-    with open(path, encoding="utf-8") as fh:
-        first = fh.readline().strip()
+    with open(path, encoding="utf-8-sig") as fh:
+        first = fh.readline(1 << 20).strip()
     if first == "[" or first.startswith("{\"schema\""):  # dustmap's batch layout: one record per line
         return _check_json_lines(path, params, rtol, chunk_rows, max_report)
     if Path(path).stat().st_size > _MAX_JSON_BYTES:
         raise CheckError(f"{path}: a pretty-printed JSON file larger than 64 MiB; write batches as JSON lines")
     try:
-        doc = json.loads(Path(path).read_text(encoding="utf-8"))
+        doc = json.loads(Path(path).read_text(encoding="utf-8-sig"))
     except ValueError as exc:
         raise CheckError(f"{path}: not JSON ({exc})") from None
     records = doc if isinstance(doc, list) else [doc]
     if not records:
         raise CheckError(f"{path}: no records")
     report = _start_report(path, records[0], params, "json")
-    lines = [json.dumps(r) for r in records]
-    rows, arrays = _parse_inputs(lines)
-    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, report.stored_meta, rows)
+    arrays = _parse_inputs(path, [json.dumps(r) for r in records], 1)
+    numbered = "row" in records[0]
+    rows = list(range(1, len(records) + 1)) if numbered else [None] * len(records)
+    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params, path), report.params, report.stored_meta, rows)
     for k, (rec, b) in enumerate(zip(records, now)):
-        _add(report, rows[k] if rows[k] is not None else k + 1, compare_values(rec, json.loads(b), rtol), max_report)
+        _add(report, k + 1, compare_values(rec, json.loads(b), rtol), max_report)
     report.records = len(records)
     return report
 
@@ -193,34 +222,51 @@ def _check_header(path, names, spec) -> None:
 
 
 def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
+    from .csvin import bounded_lines, decimal_column, not_a_number
     from .writers import _texts
 
-    with open(path, encoding="utf-8", newline="") as fh:
-        meta = read_csv_meta(fh.readline().rstrip("\r\n"))
-        if meta is None:
-            raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
-        report, spec = _table_spec(path, meta, params, "csv")
-        reader = csv.reader(fh)
-        _check_header(path, next(reader, []), spec)
-        while True:
-            rows = [r for _, r in zip(range(chunk_rows), reader) if r]
-            if not rows:
-                break
-            arrays = [np.array([r[j] for r in rows], dtype=float) for j in range(5)]
-            result = _compute(spec.kind, arrays, report.params)
-            now = [_texts(col) for col in spec.columns(Chunk(report.records + 1, *arrays), result)]
-            for k, row in enumerate(rows):
-                fields = [(n, a, b[k]) for n, a, b in zip(spec.names, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
-                _add(report, report.records + k + 1, fields, max_report)
-            report.records += len(rows)
+    with open(path, encoding="utf-8-sig", newline="") as fh:
+        lines = bounded_lines(fh, str(path))
+        reader = None
+        try:
+            meta = read_csv_meta(next(lines, "").rstrip("\r\n"))
+            if meta is None:
+                raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
+            report, spec = _table_spec(path, meta, params, "csv")
+            reader = csv.reader(lines)
+            _check_header(path, next(reader, []), spec)
+            width = len(spec.names)
+            while True:
+                rows = [r for _, r in zip(range(chunk_rows), reader) if r]
+                if not rows:
+                    break
+                for k, r in enumerate(rows):
+                    if len(r) != width:
+                        raise CheckError(f"{path}: row {report.records + k + 1} has {len(r)} fields, the header {width} (the file was cut short or edited?)")
+                arrays = []
+                for j, name in enumerate(INPUT_COLUMNS):
+                    col = [r[j] for r in rows]
+                    values = decimal_column(col)
+                    if isinstance(values, int):
+                        raise CheckError(f"{path}: row {report.records + values + 1}: column '{name}': {not_a_number(col[values])}")
+                    arrays.append(values)
+                result = _compute(spec.kind, arrays, report.params, path, report.records + 1)
+                now = [_texts(col) for col in spec.columns(Chunk(report.records + 1, *arrays), result)]
+                for k, row in enumerate(rows):
+                    fields = [(n, a, b[k]) for n, a, b in zip(spec.names, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
+                    _add(report, report.records + k + 1, fields, max_report)
+                report.records += len(rows)
+        except csv.Error as exc:
+            line = reader.line_num + 1 if reader is not None else 1  # the reader starts after the meta line
+            raise CheckError(f"{path}: malformed CSV at line {line}: {exc}") from None
+        except BatchInputError as exc:  # an over-long line
+            raise CheckError(str(exc)) from None
     return report
 
 
 def _same_number(a: str, b: str, rtol: float) -> bool:
-    try:
-        return _close(float(a), float(b), rtol)
-    except ValueError:
-        return False
+    x, y = parse_number(a), parse_number(b)
+    return x is not None and y is not None and _close(x, y, rtol)
 
 
 def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
@@ -231,15 +277,27 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
     report, spec = _table_spec(path, meta, params, "npz")
     _check_header(path, [f for f in files if f in spec.names or f in INPUT_COLUMNS], spec)
+    _check_legends(path, report)
     try:
         for arrays in NpzReader(str(path), chunk_rows, names=spec.names).arrays():
             inputs = [arrays[k].astype(float) for k in INPUT_COLUMNS]
-            result = _compute(spec.kind, inputs, report.params)
+            result = _compute(spec.kind, inputs, report.params, path, report.records + 1)
             _compare_columns(report, spec.columns(Chunk(report.records + 1, *inputs), result), arrays, rtol, max_report)
             report.records += inputs[0].size
     except ValueError as exc:  # BatchInputError
         raise CheckError(str(exc)) from None
     return report
+
+
+def _small_member(zf, path, name: str):
+    """A small member (``meta``, a legend) of an .npz as an array: bounded, no pickles, not given twice."""
+    info = zf.getinfo(f"{name}.npy")
+    if info.file_size > _MAX_META_BYTES:
+        raise CheckError(f"{path}: member '{name}' is larger than {_MAX_META_BYTES >> 10} KiB; not a dustmap .npz output")
+    if zf.namelist().count(info.filename) > 1:
+        raise CheckError(f"{path}: member '{name}' appears more than once in the archive")
+    with zf.open(info) as fh:
+        return np.lib.format.read_array(fh, allow_pickle=False)
 
 
 def _npz_meta(path):
@@ -251,11 +309,43 @@ def _npz_meta(path):
             files = [n[:-4] for n in zf.namelist() if n.endswith(".npy")]
             if "meta" not in files:
                 return None, files
-            with zf.open("meta.npy") as fh:
-                arr = np.lib.format.read_array(fh, allow_pickle=False)
+            arr = _small_member(zf, path, "meta")
         return json.loads(arr.item()), files
-    except (zipfile.BadZipFile, OSError, ValueError, KeyError, EOFError) as exc:
+    except CheckError:
+        raise
+    except (zipfile.BadZipFile, OSError, ValueError, KeyError, EOFError, NotImplementedError, RuntimeError) as exc:
         raise CheckError(f"{path}: not a dustmap .npz output ({exc.__class__.__name__})") from None
+
+
+def _check_legends(path, report) -> None:
+    """The ``<name>_legend`` members give the codes their names: a changed legend changes every name read with it."""
+    import zipfile
+
+    from .columns import LEGENDS
+
+    with zipfile.ZipFile(path) as zf:
+        names = set(zf.namelist())
+        for name, legend in LEGENDS.items():
+            if f"{name}_legend.npy" not in names:
+                report.notes.append(f"{name}_legend: missing (the codes of '{name}' have no names)")
+                continue
+            try:
+                stored = _small_member(zf, path, f"{name}_legend")
+                got = [str(x) for x in stored.tolist()] if stored.ndim == 1 else None
+            except (ValueError, OSError, EOFError, zipfile.BadZipFile, NotImplementedError, RuntimeError):
+                got = None
+            if got != list(legend):
+                report.notes.append(f"{name}_legend: stored {_brief(got)}, now {_brief(list(legend))}")
+
+
+def _brief(x) -> str:
+    text = json.dumps(x)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _code_name(legend, code: int):
+    """The name of an int8 code, or the code itself when it is not one of the legend's."""
+    return legend[code] if -len(legend) <= code < len(legend) else f"code {code}"
 
 
 def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
@@ -265,8 +355,8 @@ def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
         a, b = stored[col.name], col.values
         if b.dtype.kind == "f":
             same = (a == b) | (np.abs(a - b) <= rtol * np.maximum(np.abs(a), np.abs(b)))
-        else:
-            same = a.astype(np.int64) == b.astype(np.int64)
+        else:  # codes and flags exactly: a stored 0.5 is not code 0, a stored 2 not true
+            same = a == b
         if not same.all():
             masks[col.name] = (col, ~same)
     if not masks:
@@ -279,7 +369,7 @@ def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
             if mask[i]:
                 a, b = stored[name][i].item(), col.values[i].item()
                 if col.legend is not None:
-                    a, b = col.legend[int(a)], col.legend[int(b)]
+                    a, b = _code_name(col.legend, int(a)), _code_name(col.legend, int(b))
                 fields.append((name, a, b))
         report.differences.append(Difference(report.records + int(i) + 1, fields))
 

@@ -14,7 +14,7 @@ import numpy as np
 from .batch import DEFAULT_CHUNK, REQUIRED, BatchInputError, BatchReader, Chunk
 from .yamlfile import clip, parse_number, short
 
-__all__ = ["CsvReader", "MAX_LINE_CHARS", "CHUNK_CHARS"]
+__all__ = ["CsvReader", "MAX_LINE_CHARS", "CHUNK_CHARS", "bounded_lines", "decimal_column", "not_a_number"]
 
 #: Longest CSV line accepted (characters); a longer one is an error, not a memory hog.
 MAX_LINE_CHARS = 1 << 20
@@ -41,7 +41,6 @@ class CsvReader(BatchReader):
         self.unit = "bytes"
         self._stream = stream
         self._reader = None
-        self._line = 0
         self._regular = False
         if stream is None:
             try:
@@ -89,13 +88,7 @@ class CsvReader(BatchReader):
         module's line numbers stay the file's.
         """
         preamble = True
-        while True:
-            line = fh.readline(MAX_LINE_CHARS + 1)
-            if not line:
-                return
-            self._line += 1
-            if len(line) > MAX_LINE_CHARS:
-                raise self._err(f"line {self._line} is longer than {MAX_LINE_CHARS} characters")
+        for line in bounded_lines(fh, self.source):
             self._chars += len(line)
             if preamble:
                 if line.lstrip().startswith("#"):
@@ -182,20 +175,42 @@ class CsvReader(BatchReader):
 
     def _column(self, name: str, col, start: int, lines) -> np.ndarray:
         """float64 values of one text column; a cell that is not a decimal number is an error naming its row."""
-        try:
-            values = np.array(col, dtype=np.float64)
-            if _NOT_DECIMAL.search("".join(col)):
-                raise ValueError
+        values = decimal_column(col)
+        if isinstance(values, int):
+            raise self._err(f"row {start + values} (line {lines[values]}): column '{name}': {not_a_number(col[values])}")
+        return values
+
+
+def bounded_lines(fh, source: str, first: int = 1) -> Iterator[str]:
+    """The lines of the text file ``fh``, each at most :data:`MAX_LINE_CHARS` characters long
+    (a longer one is an error naming line ``first + k``, not a memory hog)."""
+    number = first - 1
+    while True:
+        line = fh.readline(MAX_LINE_CHARS + 1)
+        if not line:
+            return
+        number += 1
+        if len(line) > MAX_LINE_CHARS:
+            raise BatchInputError(f"{source}: line {number} is longer than {MAX_LINE_CHARS} characters")
+        yield line
+
+
+def decimal_column(col) -> np.ndarray | int:
+    """float64 values of text cells that are decimal numbers (blanks around them allowed), or the
+    index of the first cell that is not one (``nan``, ``1_000``, empty)."""
+    try:
+        values = np.array(col, dtype=np.float64)
+        if not _NOT_DECIMAL.search("".join(col)):
             return values
-        except (ValueError, TypeError):
-            k = _first_unparsable(col)
-            val = col[k].strip(" \t")  # the blanks a cell may have; others (NBSP, VT) stay visible
-            what = "empty value" if not val.strip() else f"{short(val)} is not a number"
-            raise self._err(f"row {start + k} (line {lines[k]}): column '{name}': {what}") from None
-
-
-def _first_unparsable(col) -> int:
+    except (ValueError, TypeError):
+        pass
     for k, s in enumerate(col):
         if parse_number(s) is None:
             return k
-    return 0  # pragma: no cover - only called after a failed conversion
+    return np.array([parse_number(s) for s in col], dtype=np.float64)  # pragma: no cover - numpy and FLOAT_RE agree
+
+
+def not_a_number(cell: str) -> str:
+    """What is wrong with a cell :func:`decimal_column` refused (its blanks stripped; others, NBSP, VT, shown)."""
+    val = cell.strip(" \t")
+    return "empty value" if not val.strip() else f"{short(val)} is not a number"

@@ -56,12 +56,15 @@ _LOADERS: dict[str, Any] = {}
 
 
 def parse_number(text: str) -> float | None:
-    """The float written in ``text`` (surrounding blanks ignored), or None if it is not a decimal number.
+    """The float written in ``text`` (surrounding blanks, spaces and tabs, ignored), or None if it is
+    not a decimal number.
 
     A decimal number too large for a float is ``inf`` (the validators then say
-    it must be finite).
+    it must be finite).  Other white space (a no-break space, a vertical tab, a
+    newline) is not a blank: Python's ``float`` would skip it, a reader of the
+    file would not see it.
     """
-    s = text.strip()
+    s = text.strip(" \t")
     return float(s) if FLOAT_RE.match(s) else None
 
 
