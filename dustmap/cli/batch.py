@@ -9,6 +9,7 @@ absent (:class:`dustmap.io.atomic.AtomicOutput`), on errors and interrupts alike
 from __future__ import annotations
 
 import os
+import stat
 import sys
 
 import click
@@ -91,12 +92,15 @@ def check_batch_options(input_path, output, chunk_size, no_echo) -> None:
 
 
 def _same_file(input_path: str, output: str | None) -> bool:
-    if output in (None, "-") or input_path == "-":
+    """Is ``output`` the input file (also through a link, or as the file on stdin: ``--input - < f -o f``)?"""
+    if output in (None, "-"):
         return False
     try:
-        return os.path.samefile(input_path, output)
-    except OSError:
+        src = os.fstat(sys.stdin.fileno()) if input_path == "-" else os.stat(input_path)
+        out = os.stat(output)
+    except (OSError, ValueError, AttributeError):  # no such file, or no stdin
         return False
+    return stat.S_ISREG(src.st_mode) and (src.st_dev, src.st_ino) == (out.st_dev, out.st_ino)
 
 
 class _Progress:
@@ -140,7 +144,8 @@ def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_e
     from ..model.outcome import outcome
 
     if _same_file(input_path, output):
-        raise click.ClickException(f"{output}: is the input file; write the result to another file")
+        what = "the file on stdin" if input_path == "-" else "the input file"
+        raise click.ClickException(f"{output}: is {what}; write the result to another file")
     try:
         out_fmt = writers.output_format(output, fmt, jsonl)
         reader = batch.open_reader(input_path, chunk_size or batch.DEFAULT_CHUNK, stdin=sys.stdin)

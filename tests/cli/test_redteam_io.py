@@ -237,3 +237,48 @@ def test_csv_cell_with_an_invisible_blank_is_shown():
     # "'1e-3' is not a number" named a cell that looked fine: it starts with a no-break space
     r = run("classify", "--input", "-", input="m1,m2,v,phi1,phi2\n\u00a01e-3,1e-3,10,0.15,0.15\n")
     one_line_error(r, "column 'm1': '\\xa01e-3' is not a number")
+
+
+# --------------------------------------------------------------------------
+# the output is the input, on another file system, written twice at once
+# --------------------------------------------------------------------------
+def test_output_naming_the_file_on_stdin_is_refused(tmp_path):
+    # `--input - -o data.csv < data.csv` replaced the input with the result
+    data = tmp_path / "data.csv"
+    data.write_text(GOOD)
+    with open(data, "rb") as fh:
+        r = cli("classify", "--input", "-", "-o", data, stdin=fh)
+    assert r.returncode == 1 and r.stderr.decode() == f"Error: {data}: is the file on stdin; write the result to another file\n"
+    assert data.read_text() == GOOD and os.listdir(tmp_path) == ["data.csv"]
+    with open(data, "rb") as fh:  # another output is fine
+        assert cli("classify", "--input", "-", "-o", tmp_path / "out.csv", stdin=fh).returncode == 0
+
+
+def test_output_on_another_file_system(tmp_path):
+    shm = Path("/dev/shm")
+    if not shm.is_dir() or not os.access(shm, os.W_OK):
+        pytest.skip("no writable /dev/shm")
+    src = tmp_path / "in.csv"
+    src.write_text(GOOD)
+    out = shm / f"dustmap-redteam-{os.getpid()}.npz"
+    try:
+        assert run("classify", "--input", src, "-o", out).exit_code == 0 and np.load(out)["m1"].size == 2
+        assert not [n for n in os.listdir(shm) if n.startswith(f".{out.name}")]
+    finally:
+        out.unlink(missing_ok=True)
+
+
+def test_two_runs_writing_one_output_leave_one_complete_file(tmp_path):
+    src = tmp_path / "in.csv"
+    src.write_text("m1,m2,v,phi1,phi2\n" + "1e-3,1,200,0.15,0.64\n" * 30_000)
+    out = tmp_path / "same.csv"
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    procs = [subprocess.Popen([sys.executable, "-m", "dustmap", "classify", "--input", str(src), "-o", str(out), "-q",
+                               "--chunk-size", "1000", *extra], env=env, stderr=subprocess.PIPE)
+             for extra in ([], ["--set", "epsilon=0.2"], [], ["--set", "epsilon=0.2"])]
+    for p in procs:
+        assert p.wait(timeout=120) == 0, p.stderr.read()
+        p.stderr.close()
+    assert sorted(os.listdir(tmp_path)) == ["in.csv", "same.csv"]
+    r = run("check", out)  # one run's output, whole: never an interleaving
+    assert r.exit_code == 0 and "30000 records checked, all agree" in r.output, r.output
