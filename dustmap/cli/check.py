@@ -54,7 +54,10 @@ def check_cmd(file, params_path, set_items, r_m, rtol, max_lines, chunk_size):
     from ..io.check import CheckError, check_file
     from .common import effective_params
 
-    given = effective_params(params_path, set_items, r_m) if (params_path or set_items or r_m is not None) else None
+    try:
+        given = effective_params(params_path, set_items, r_m) if (params_path or set_items or r_m is not None) else None
+    except click.ClickException as exc:  # a bad --params/--set: nothing can be checked (status 1 would read "differs")
+        raise _Unusable(exc.message) from None
     try:
         report = check_file(file, given, rtol, chunk_size, max_lines)
     except CheckError as exc:

@@ -18,7 +18,7 @@ import sys
 import click
 
 from ..io.yamlfile import parse_number as _decimal
-from ..io.yamlfile import short
+from ..io.yamlfile import clip, short
 from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options
 
 __all__ = [
@@ -157,10 +157,14 @@ def params_options(f):
     return f
 
 
-def resolve_params(params_path, set_items):
-    """The Params of ``--params`` and ``--set``, or a one-line error."""
+def resolve_params(params_path, set_items, r_m=None):
+    """The Params of ``--params`` and ``--set``, or a one-line error (``r_m``: the ``--rm`` given
+    with them, which must not give r_m a second value)."""
     try:
-        return load_params(params_path, parse_set_options(list(set_items)) or None)
+        overrides = parse_set_options(list(set_items))
+        if r_m is not None and "r_m" in overrides:
+            raise ParameterError(f"--rm {r_m:g} and --set r_m={clip(overrides['r_m'])} give r_m twice; give one")
+        return load_params(params_path, overrides or None)
     except ParameterError as exc:
         raise fail(exc) from None
 
@@ -168,7 +172,7 @@ def resolve_params(params_path, set_items):
 def effective_params(params_path, set_items, r_m):
     """:func:`resolve_params` with ``--rm`` folded in, so an output's recorded parameter set
     (:meth:`~dustmap.Params.identity`) is the one in force."""
-    params = resolve_params(params_path, set_items)
+    params = resolve_params(params_path, set_items, r_m)
     if r_m is not None and r_m != params.r_m:
         params = params.replace(r_m=r_m)
     return params

@@ -43,7 +43,7 @@ def params_cmd(params_path, set_items, r_m, list_sets, fmt):
             for name, desc in sets.items():
                 click.echo(f"{name}: {desc}")
         return
-    p = resolve_params(params_path, set_items)
+    p = resolve_params(params_path, set_items, r_m)
     values = p.as_dict()
     if r_m is not None:
         values["r_m"] = r_m

@@ -374,6 +374,8 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
         Naming the file and key for unknown, missing, mistyped or out-of-range
         entries, or a malformed file.
     """
+    if isinstance(source, str) and not source.strip():
+        raise ParameterError("the parameter set is an empty name; give a shipped set's name or a file")
     if source is None:
         params = _load_named(DEFAULT_SET)
     elif _is_set_name(source):
@@ -391,7 +393,7 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
 
 
 def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
-    """Turn ``["KEY=VALUE", ...]`` into a dict, rejecting malformed items."""
+    """Turn ``["KEY=VALUE", ...]`` into a dict, rejecting malformed items and keys given twice."""
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
@@ -400,5 +402,7 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
         k = k.strip()
         if k not in PARAM_SPECS:
             raise ParameterError(f"--set: unknown parameter key {short(k)}")
+        if k in out:  # as a key given twice in a parameter file: an error, not "the last one wins"
+            raise ParameterError(f"--set: parameter '{k}' is given twice ({short(out[k])} and {short(v.strip())})")
         out[k] = v.strip()
     return out
