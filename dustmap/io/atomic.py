@@ -10,7 +10,8 @@ is left untouched.
 
 Conventions:
 
-* an existing output keeps its permission bits; a new one gets the usual
+* an existing output keeps its permission bits, and its owner and group where
+  the process may set them (as root, always); a new one gets the usual
   ``0666 & ~umask`` (``mkstemp`` would give 0600); an existing output we may
   not write is refused (``PermissionError``), not replaced;
 * a symbolic link is followed: the file it points to is replaced, the link
@@ -119,6 +120,7 @@ class AtomicOutput:
         self.file: IO | None = None
         self._tmp: str | None = None
         self._mode: int | None = None
+        self._owner: tuple[int, int] | None = None
 
     def __enter__(self) -> "AtomicOutput":
         try:
@@ -133,6 +135,7 @@ class AtomicOutput:
         if st is not None and not os.access(self.target, os.W_OK):
             raise PermissionError(13, "Permission denied", str(self.output))
         self._mode = stat.S_IMODE(st.st_mode) if st is not None else new_file_mode()
+        self._owner = (st.st_uid, st.st_gid) if st is not None else None
         try:
             with signals_deferred():  # the file exists only with its name remembered
                 fd, self._tmp = tempfile.mkstemp(prefix=_tmp_prefix(self.target.name), suffix=".tmp", dir=self.target.parent)
@@ -152,9 +155,25 @@ class AtomicOutput:
             self.file.close()
         if self._tmp is not None:
             with signals_deferred():
+                self._keep_owner()
                 os.chmod(self._tmp, self._mode)
                 os.replace(self._tmp, self.target)
                 self._tmp = None
+
+    def _keep_owner(self) -> None:
+        """Give the temporary file the replaced output's owner and group, where we may (root may; a
+        user may keep a group of theirs): a file replaced by root must not become root's."""
+        if self._owner is None or not hasattr(os, "chown"):
+            return
+        st = os.stat(self._tmp)
+        if (st.st_uid, st.st_gid) != self._owner:
+            try:
+                os.chown(self._tmp, *self._owner)
+            except OSError:
+                try:
+                    os.chown(self._tmp, -1, self._owner[1])
+                except OSError:
+                    pass
 
     def discard(self) -> None:
         """Close and remove the temporary file (called on any exception; not interrupted)."""

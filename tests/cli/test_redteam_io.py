@@ -282,3 +282,17 @@ def test_two_runs_writing_one_output_leave_one_complete_file(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["in.csv", "same.csv"]
     r = run("check", out)  # one run's output, whole: never an interleaving
     assert r.exit_code == 0 and "30000 records checked, all agree" in r.output, r.output
+
+
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="only root may give a file away")
+def test_replacing_an_output_keeps_its_owner(tmp_path):
+    # as root (a container, sudo), the replaced file became root's
+    src = tmp_path / "in.csv"
+    src.write_text(GOOD)
+    out = tmp_path / "out.csv"
+    out.write_text("old")
+    os.chown(out, 1234, 5678)
+    os.chmod(out, 0o640)
+    assert run("classify", "--input", src, "-o", out).exit_code == 0
+    st = out.stat()
+    assert (st.st_uid, st.st_gid, st.st_mode & 0o7777) == (1234, 5678, 0o640) and out.read_text().startswith("# dustmap")
