@@ -116,16 +116,16 @@ def resolve_params(stored_meta: dict, given=None, where: Path | None = None):
     """
     from ..model.params import ParameterError, available_params, load_params
 
-    stored = stored_meta.get("params") or {}
+    stored = stored_meta.get("params")
+    if not isinstance(stored, dict):
+        raise CheckError("the recorded parameter set is malformed; pass --params")
     if given is None:
         name, ov = stored.get("name"), stored.get("overrides") or {}
         if not isinstance(name, str) or not isinstance(ov, dict):
             raise CheckError("the recorded parameter set is malformed; pass --params")
-        path = Path(name)
-        if name not in available_params() and not path.exists() and where is not None and (where / path.name).exists():
-            path = where / path.name
+        source = name if name in available_params() else _recorded_file(name, where)
         try:
-            given = load_params(name if name in available_params() else path, ov or None)
+            given = load_params(source, ov or None)
         except ParameterError as exc:
             raise CheckError(f"the recorded parameter set cannot be loaded ({exc}); pass --params") from None
     note = None
@@ -135,6 +135,19 @@ def resolve_params(stored_meta: dict, given=None, where: Path | None = None):
             f"digest {str(stored.get('digest'))[:23]}..., now {given.name} {dict(given.overrides)} digest {given.digest()[:23]}..."
         )
     return given, note
+
+
+def _recorded_file(name: str, where: Path | None) -> Path:
+    """The recorded parameter file: as recorded, else beside the checked file; a regular file only
+    (a recorded FIFO or device would hang or flood the check of a file someone else wrote)."""
+    from .yamlfile import short
+
+    path = Path(name)
+    if not path.is_file() and where is not None and (where / path.name).is_file():
+        path = where / path.name
+    if not path.is_file():
+        raise CheckError(f"the recorded parameter file {short(name)} is not a file here, nor beside the checked file; pass --params")
+    return path
 
 
 def kind_of(meta: dict) -> str:

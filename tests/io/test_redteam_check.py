@@ -11,6 +11,7 @@ the first one, and an .npz whose legends were changed all "agreed"; "1_0" and
 from __future__ import annotations
 
 import json
+import re
 import zipfile
 from pathlib import Path
 
@@ -178,3 +179,48 @@ def test_npz_meta_twice(stored):
     with zipfile.ZipFile(dup, "a") as z, pytest.warns(UserWarning, match="Duplicate name"):
         z.writestr("meta.npy", zipfile.ZipFile(src).read("meta.npy"))
     unusable(run("check", dup), "member 'meta' appears more than once")
+
+
+# --------------------------------------------------------------------------
+# the recorded parameter set
+# --------------------------------------------------------------------------
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_recorded_parameter_file_that_moved(tmp_path, monkeypatch):
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    (a / "mine.yaml").write_text((REPO / "configs" / "guettler2010.yaml").read_text().replace("value: 0.05,", "value: 0.06,"))
+    (a / "in.csv").write_text(ROWS)
+    monkeypatch.chdir(a)
+    assert run("classify", "--input", "in.csv", "-o", "out.jsonl", "--params", "mine.yaml").exit_code == 0
+    for name in ("out.jsonl", "mine.yaml"):
+        (a / name).rename(b / name)
+    monkeypatch.chdir(tmp_path)
+    r = run("check", b / "out.jsonl")  # found beside the checked file
+    assert r.exit_code == 0 and "parameter set mine.yaml" in r.output, r.output
+    (b / "mine.yaml").unlink()
+    unusable(run("check", b / "out.jsonl"), "the recorded parameter file 'mine.yaml' is not a file here", "pass --params")
+
+
+def test_recorded_parameter_file_that_is_a_fifo_or_device(stored, tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    for target in (fifo, "/dev/zero"):
+        f = edited(stored["classify.jsonl"], lambda t: t.replace('"name": "guettler2010"', f'"name": "{target}"'))
+        # a recorded FIFO blocked the check for ever (a file someone else wrote can name anything)
+        r = subprocess.run([sys.executable, "-m", "dustmap", "check", str(f)], capture_output=True, text=True, timeout=60,
+                           env={**os.environ, "PYTHONPATH": str(REPO)})
+        assert r.returncode == 2 and "is not a file here" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("params", ['"x"', "[1]", "null", '{"name": 5}'])
+def test_recorded_parameter_set_malformed(stored, params):
+    # "params": "x" was an AttributeError traceback
+    f = edited(stored["classify.jsonl"], lambda t: re.sub(r'"params": \{"name": [^{}]*\{[^{}]*\}, "digest": "[^"]*"\}', f'"params": {params}', t))
+    unusable(run("check", f), "the recorded parameter set is malformed")
