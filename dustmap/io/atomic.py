@@ -113,6 +113,7 @@ class AtomicOutput:
     """
 
     def __init__(self, path: str | os.PathLike, binary: bool = False, open_file: bool = True):
+        self._folder = os.fspath(path).endswith(("/", os.sep))  # Path() drops a trailing slash
         self.output = Path(path)
         self.target = Path(os.path.realpath(self.output))
         self.binary = binary
@@ -123,6 +124,8 @@ class AtomicOutput:
         self._owner: tuple[int, int] | None = None
 
     def __enter__(self) -> "AtomicOutput":
+        if self._folder:  # "out.csv/" names a folder, as to the shell
+            raise IsADirectoryError(21, "Is a directory", os.fspath(self.output))
         try:
             st = os.stat(self.target)
         except FileNotFoundError:

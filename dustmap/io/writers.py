@@ -203,6 +203,10 @@ class NpzWriter(_Writer):
             else:
                 self.spool = _Spool(self._layout(), self.spool_dir)
         target = self.stream if self.stream is not None else self.spool
+        if self.stream is not None and self.stream.n + len(chunk) > self.stream.capacity:
+            raise BatchInputError(
+                f"the input has more rows than the {self.stream.capacity} counted before the run (is it being written to?)"
+            )
         target.append({c.name: c.values for c in self.spec.columns(chunk, result)})
 
     def close(self):

@@ -195,7 +195,10 @@ def safe_yaml_load(text: str) -> Any:
 
     if "&" in text or "*" in text:  # cheap pre-check; the event scan is exact
         _refuse_aliases(text)
-    return yaml.load(text, Loader=_strict_loader())  # noqa: S506 - a SafeLoader subclass
+    try:
+        return yaml.load(text, Loader=_strict_loader())  # noqa: S506 - a SafeLoader subclass
+    except RecursionError:  # PyYAML's pure-Python composer on deep nesting (libyaml has a depth limit)
+        raise yaml.composer.ComposerError(None, None, "exceeded maximum nesting depth", None) from None
 
 
 def yaml_error_text(exc) -> str:

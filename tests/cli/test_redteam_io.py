@@ -296,3 +296,22 @@ def test_replacing_an_output_keeps_its_owner(tmp_path):
     assert run("classify", "--input", src, "-o", out).exit_code == 0
     st = out.stat()
     assert (st.st_uid, st.st_gid, st.st_mode & 0o7777) == (1234, 5678, 0o640) and out.read_text().startswith("# dustmap")
+
+
+def test_input_that_grows_while_it_is_read(tmp_path, monkeypatch):
+    # a CSV still being written: its lines were counted for the .npz, then more came (a ValueError traceback)
+    from dustmap.io import csvin
+
+    src = tmp_path / "in.csv"
+    src.write_text(GOOD)
+    monkeypatch.setattr(csvin.CsvReader, "capacity", lambda self: 1)  # as if the second row came after the count
+    one_line_error(run("classify", "--input", src, "-o", tmp_path / "out.npz"), "more rows than the 1 counted before the run")
+    assert os.listdir(tmp_path) == ["in.csv"]
+
+
+def test_output_with_a_trailing_slash_names_a_folder(tmp_path):
+    # "-o out.csv/" wrote the file out.csv
+    src = tmp_path / "in.csv"
+    src.write_text(GOOD)
+    one_line_error(run("classify", "--input", src, "-o", f"{tmp_path}/out.csv/"), "cannot write output (Is a directory)")
+    assert os.listdir(tmp_path) == ["in.csv"]

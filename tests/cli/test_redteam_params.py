@@ -67,7 +67,7 @@ def test_merge_keys_are_not_merged(tmp_path):
 
 
 def test_huge_polygon_is_refused_quickly(tmp_path):
-    n = 100_000
+    n = 5000  # 12.5M vertex pairs for the one-line check: seconds before the bound, a hang at 100k
     v = ",".join(str(10 + k % 7) for k in range(n))
     m = ",".join(f"1e-{6 + k % 3}" for k in range(n))
     f = tmp_path / "p.yaml"

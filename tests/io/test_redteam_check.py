@@ -24,20 +24,16 @@ from dustmap.cli import main
 ROWS = "m1,m2,v,phi1,phi2\n1e-3,1e-3,10,0.15,0.15\n1,1,50,0.3,0.3\n1e-3,1,200,0.15,0.64\n5.2e-8,9e-7,60,0.3,0.8\n"
 
 
-def run(*args):
-    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+def run(*args, input=None):
+    return CliRunner().invoke(main, [str(a) for a in args], input=input, catch_exceptions=False)
 
 
 @pytest.fixture
 def stored(tmp_path):
-    """name -> path of the outputs of classify and outcome in every format."""
-    src = tmp_path / "in.csv"
-    src.write_text(ROWS)
-    out = {}
-    for cmd in ("classify", "outcome"):
-        for suffix in ("csv", "json", "jsonl", "npz"):
-            out[f"{cmd}.{suffix}"] = tmp_path / f"{cmd}.{suffix}"
-            assert run(cmd, "--input", src, "-o", out[f"{cmd}.{suffix}"]).exit_code == 0
+    """name -> path of the outputs of classify and outcome in every format (the batch read from stdin)."""
+    out = {f"{cmd}.{suffix}": tmp_path / f"{cmd}.{suffix}" for cmd in ("classify", "outcome") for suffix in ("csv", "json", "jsonl", "npz")}
+    for name, path in out.items():
+        assert run(name.split(".")[0], "--input", "-", "-o", path, input=ROWS).exit_code == 0
     return out
 
 

@@ -134,3 +134,16 @@ def test_pairs_out_that_cannot_take_the_result(pairs):
 
 def test_public_names_still_there():
     assert dustmap.InputError is InputError and dustmap.Pairs is Pairs
+
+
+def test_deep_nesting_without_libyaml(monkeypatch):
+    # PyYAML's pure-Python loader (no libyaml in the build) raised RecursionError: a traceback
+    import yaml
+
+    from dustmap.io import yamlfile
+
+    monkeypatch.delattr(yaml, "CSafeLoader", raising=False)
+    monkeypatch.setattr(yamlfile, "_LOADERS", {})
+    with pytest.raises(ParameterError, match=r"cannot parse value for 'G'.*exceeded maximum nesting depth"):
+        load_params(overrides={"G": "[" * 5000 + "]" * 5000})
+    assert yamlfile.safe_yaml_load("a: [[1]]") == {"a": [[1]]}
