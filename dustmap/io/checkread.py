@@ -115,24 +115,41 @@ def _json_chunks(path: Path, chunk_rows: int):
         first = next(lines, "")
         array = first.strip() == "["
         closed = False
-        chunk = [] if array or not first.strip() else [first.strip()]
-        for line in lines:
-            text = line.strip()
-            if array:
-                if closed and text:
-                    raise CheckError(f"{path}: text after the closing ']' of the JSON array")
-                closed = closed or text == "]"
-                text = "" if closed else text.rstrip(",")
-            if not text:
-                continue
-            chunk.append(text)
-            if len(chunk) >= chunk_rows:
-                yield chunk
-                chunk = []
-        if chunk:
-            yield chunk
+
+        def records():
+            nonlocal closed
+            if not array and first.strip():
+                yield first.strip()
+            for line in lines:
+                text = line.strip()
+                if array:
+                    if closed and text:
+                        raise CheckError(f"{path}: text after the closing ']' of the JSON array")
+                    closed = closed or text == "]"
+                    text = "" if closed else text.rstrip(",")
+                if text:
+                    yield text
+
+        yield from _chunks(records(), chunk_rows, len)
         if array and not closed:
             raise CheckError(f"{path}: the JSON array has no closing ']' (the file was cut short?)")
+
+
+def _chunks(items, chunk_rows: int, size):
+    """Lists of consecutive ``items``: at most ``chunk_rows`` of them, and a chunk ends once its
+    ``size`` (characters) reaches :data:`dustmap.io.csvin.CHUNK_CHARS`, as the batch reader's chunks
+    do (long lines must not make a chunk of ``chunk_rows`` a memory hog)."""
+    from . import csvin
+
+    chunk, chars = [], 0
+    for item in items:
+        chunk.append(item)
+        chars += size(item)
+        if len(chunk) >= chunk_rows or chars >= csvin.CHUNK_CHARS:
+            yield chunk
+            chunk, chars = [], 0
+    if chunk:
+        yield chunk
 
 
 def _check_json_lines(path, params, rtol, chunk_rows, max_report) -> CheckReport:
@@ -236,10 +253,7 @@ def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
             reader = csv.reader(lines)
             _check_header(path, next(reader, []), spec)
             width = len(spec.names)
-            while True:
-                rows = [r for _, r in zip(range(chunk_rows), reader) if r]
-                if not rows:
-                    break
+            for rows in _chunks((r for r in reader if r), chunk_rows, lambda r: sum(map(len, r)) + len(r)):
                 for k, r in enumerate(rows):
                     if len(r) != width:
                         raise CheckError(f"{path}: row {report.records + k + 1} has {len(r)} fields, the header {width} (the file was cut short or edited?)")

@@ -220,3 +220,17 @@ def test_recorded_parameter_set_malformed(stored, params):
     # "params": "x" was an AttributeError traceback
     f = edited(stored["classify.jsonl"], lambda t: re.sub(r'"params": \{"name": [^{}]*\{[^{}]*\}, "digest": "[^"]*"\}', f'"params": {params}', t))
     unusable(run("check", f), "the recorded parameter set is malformed")
+
+
+@pytest.mark.parametrize("name", ["outcome.jsonl", "outcome.json", "outcome.csv"])
+def test_check_chunks_are_bounded_by_characters(stored, monkeypatch, name):
+    # chunks were --chunk-size records whatever their length: 100000 lines of up to 1 MiB each
+    from dustmap.io import checkread, csvin
+
+    calls = []
+    real = checkread._compute
+    monkeypatch.setattr(checkread, "_compute", lambda *a, **k: calls.append(1) or real(*a, **k))
+    monkeypatch.setattr(csvin, "CHUNK_CHARS", 100)  # less than an outcome record: one record per chunk
+    r = run("check", stored[name])
+    assert r.exit_code == 0 and "4 records checked, all agree" in r.output, r.output
+    assert len(calls) == 4
