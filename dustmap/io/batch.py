@@ -106,7 +106,10 @@ def open_reader(source: str, chunk_rows: int = DEFAULT_CHUNK, stdin: IO[str] | N
     from .npzin import NpzReader
 
     if source == "-":
-        return CsvReader("<stdin>", chunk_rows, stream=stdin if stdin is not None else sys.stdin)
+        stream = stdin if stdin is not None else sys.stdin
+        if stream is None:  # started with stdin closed (<&-): not a file named "<stdin>"
+            raise BatchInputError("<stdin>: cannot read input (stdin is closed)")
+        return CsvReader("<stdin>", chunk_rows, stream=stream)
     suffix = Path(source).suffix.lower()
     if suffix in (".csv", ".txt"):
         return CsvReader(source, chunk_rows)

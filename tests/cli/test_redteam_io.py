@@ -315,3 +315,11 @@ def test_output_with_a_trailing_slash_names_a_folder(tmp_path):
     src.write_text(GOOD)
     one_line_error(run("classify", "--input", src, "-o", f"{tmp_path}/out.csv/"), "cannot write output (Is a directory)")
     assert os.listdir(tmp_path) == ["in.csv"]
+
+
+def test_closed_stdin_is_not_a_file_named_stdin(tmp_path):
+    # "<stdin>: input file not found" (and a file named "<stdin>" in the folder was read instead)
+    (tmp_path / "<stdin>").write_text(GOOD)
+    r = subprocess.run([sys.executable, "-m", "dustmap", "classify", "--input", "-"], cwd=tmp_path, capture_output=True,
+                       preexec_fn=lambda: os.close(0), env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=60)
+    assert r.returncode == 1 and r.stderr.decode() == "Error: <stdin>: cannot read input (stdin is closed)\n" and r.stdout == b""
