@@ -19,7 +19,7 @@ import click
 
 from ..io.yamlfile import parse_number as _decimal
 from ..io.yamlfile import clip, short
-from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options
+from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options, validate_value
 
 __all__ = [
     "CONTEXT",
@@ -174,6 +174,10 @@ def effective_params(params_path, set_items, r_m):
     (:meth:`~dustmap.Params.identity`) is the one in force."""
     params = resolve_params(params_path, set_items, r_m)
     if r_m is not None and r_m != params.r_m:
+        try:  # the range of the parameter r_m (a traceback from Params.replace before)
+            validate_value("r_m", r_m, "--rm")
+        except ParameterError as exc:
+            raise OneLineUsageError(f"Invalid value for '--rm': {str(exc).removeprefix('--rm: ')}") from None
         params = params.replace(r_m=r_m)
     return params
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ..model.params import PARAMETERS, available_params, params_path
-from .common import CONTEXT, Command, OneLineUsageError, params_options, print_json, require_stdout, resolve_params
+from .common import CONTEXT, Command, OneLineUsageError, effective_params, params_options, print_json, require_stdout
 
 __all__ = ["params_cmd"]
 
@@ -43,10 +43,8 @@ def params_cmd(params_path, set_items, r_m, list_sets, fmt):
             for name, desc in sets.items():
                 click.echo(f"{name}: {desc}")
         return
-    p = resolve_params(params_path, set_items, r_m)
+    p = effective_params(params_path, set_items, r_m)  # --rm validated as the parameter r_m
     values = p.as_dict()
-    if r_m is not None:
-        values["r_m"] = r_m
     if fmt == "json":
         print_json({"source": p.source, "parameters": {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}})
         return

@@ -46,6 +46,7 @@ __all__ = [
     "default_params_path",
     "params_path",
     "parse_set_options",
+    "validate_value",
 ]
 
 
@@ -211,6 +212,13 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
     if not isinstance(value, str) or value not in spec.choices:
         raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {short(value)}")
     return value
+
+
+def validate_value(key: str, value: Any, where: str) -> Any:
+    """``value`` of parameter ``key`` validated (number, list or choice, in its range), or a
+    :class:`ParameterError` that starts with ``where`` (e.g. ``"--rm"``)."""
+    _check_keys({key: value}, where)
+    return _validate_one(key, value, where)
 
 
 def _build(raw: Mapping[str, Any], where: str):

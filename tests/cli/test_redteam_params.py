@@ -105,3 +105,10 @@ def test_numbers_from_numpy_in_library_overrides_match_the_cli():
     lib = load_params(overrides={"epsilon": np.float32(0.25)}).digest()
     cli = json.loads(run("classify", *ONE, "--set", "epsilon=0.25", "--format", "json").output)["params"]["digest"]
     assert lib == cli
+
+
+@pytest.mark.parametrize("cmd,code", [(["classify", *ONE], 2), (["outcome", *ONE], 2), (["params"], 2), (["check", "x.jsonl"], 2)])
+def test_rm_beyond_the_range_of_r_m(cmd, code):
+    # --rm 1e6 passed the ">= 1" check and was a ParameterError traceback from Params.replace; params showed it unchecked
+    one_line_error(run(*cmd, "--rm", "1e6"), "Invalid value for '--rm': parameter 'r_m' must lie in [1, 100000], got 1e+06", code=code)
+    assert "r_m                    50 " in run("params", "--rm", "50").output
