@@ -290,7 +290,10 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     if meta is None:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
     report, spec = _table_spec(path, meta, params, "npz")
-    _check_header(path, [f for f in files if f in spec.names or f in INPUT_COLUMNS], spec)
+    names = [f for f in files if f in spec.names or f in INPUT_COLUMNS]
+    if len(names) == len(spec.names) and set(names) == set(spec.names):
+        names = list(spec.names)  # the order of an archive's members carries no meaning (a re-saved dict)
+    _check_header(path, names, spec)
     _check_legends(path, report)
     try:
         for arrays in NpzReader(str(path), chunk_rows, names=spec.names).arrays():

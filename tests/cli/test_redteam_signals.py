@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from dustmap.cli import common as cli_common
 from dustmap.cli import main
 from dustmap.io import atomic, checkread, csvin, npzstream, writers
 
@@ -62,6 +63,8 @@ def _signal_self(owner, name, sig=signal.SIGINT, when=1, after=False):
 
 PHASES = [
     # (what, owner, attribute, output suffix, input)
+    ("loading the parameter set", cli_common, "load_params", ".npz", "file"),
+    ("counting the rows", csvin.CsvReader, "capacity", ".npz", "file"),
     ("creating the temporary file", atomic.tempfile, "mkstemp", ".csv", "file"),
     ("reading a CSV chunk", csvin.CsvReader, "_column", ".jsonl", "file"),
     ("writing a CSV chunk", writers.CsvWriter, "write", ".csv", "file"),

@@ -234,3 +234,13 @@ def test_check_chunks_are_bounded_by_characters(stored, monkeypatch, name):
     r = run("check", stored[name])
     assert r.exit_code == 0 and "4 records checked, all agree" in r.output, r.output
     assert len(calls) == 4
+
+
+def test_npz_members_in_another_order(stored):
+    # np.savez(**dict(sorted(...))) of a dustmap output was "not the columns of classify"
+    with np.load(stored["classify.npz"]) as d:
+        arrays = {k: d[k] for k in sorted(d.files)}
+    resaved = stored["classify.npz"].with_name("sorted.npz")
+    np.savez(resaved, **arrays)
+    r = run("check", resaved)
+    assert r.exit_code == 0 and "4 records checked, all agree" in r.output, r.output
