@@ -13,6 +13,7 @@ import numpy as np
 from .collision_types import TYPES, collision_type, order_bodies
 from .outcomes import GROWTH, LABELS
 from .panels import PanelInputs, evaluate_panel, label_growth
+from .parameters import PARAM_SPECS
 from .params import Params, load_params
 from .products import breakup_is_target
 
@@ -304,15 +305,18 @@ def as_floats(args):
 
 
 def check_r_m(r_m) -> None:
-    """An ``r_m`` override must be a finite real number >= 1 (a scalar; not a boolean)."""
+    """An ``r_m`` override must be a real number (a scalar; not a boolean) in the range of the
+    parameter ``r_m`` ([1, 1e5], docs/model.md): beyond it ``r_m * m_p`` overflows for the heaviest
+    supported masses, and a parameter set could not hold it."""
+    lo, hi = PARAM_SPECS["r_m"].bounds[:2]
     x = r_m[()] if isinstance(r_m, np.ndarray) and r_m.ndim == 0 else r_m
     ok = isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_))
     try:
-        ok = ok and bool(np.isfinite(x) and x >= 1)
+        ok = ok and bool(lo <= x <= hi)  # NaN fails
     except (TypeError, OverflowError):  # an int beyond float
         ok = False
     if not ok:
-        raise InputError(f"r_m must be a finite number >= 1, got {_short(r_m)}")
+        raise InputError(f"r_m must be a finite number in [{lo:g}, {hi:g}], got {_short(r_m)}")
 
 
 def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | None = None) -> Classification:
@@ -329,7 +333,7 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     params : Params, optional
         Parameter set; default Güttler et al. (2010) Table 2.
     r_m : float, optional
-        Critical mass ratio, overriding ``params.r_m``.
+        Critical mass ratio, overriding ``params.r_m``; in [1, 1e5], the range of the parameter.
 
     Returns
     -------

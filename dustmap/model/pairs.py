@@ -64,7 +64,7 @@ class Pairs:
     params : Params, optional
         Parameter set; default Güttler et al. (2010) Table 2.
     r_m : float, optional
-        Critical mass ratio, overriding ``params.r_m``.
+        Critical mass ratio, overriding ``params.r_m``; in [1, 1e5], the range of the parameter.
 
     Attributes
     ----------

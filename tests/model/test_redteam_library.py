@@ -70,10 +70,11 @@ def test_float128_beyond_float64_is_not_finite_without_a_warning():
         classify(big, 1e-3, 10.0, 0.15, 0.15)
 
 
-@pytest.mark.parametrize("r_m", [True, np.bool_(True), np.array([10.0, 20.0]), "10", 10**400, 0.5])
+@pytest.mark.parametrize("r_m", [True, np.bool_(True), np.array([10.0, 20.0]), "10", 10**400, 0.5, 1e300, float("nan")])
 def test_r_m_of_the_wrong_kind_is_an_input_error(r_m):
     for fn in (classify, outcome):
-        with pytest.raises(InputError, match="r_m must be a finite number >= 1") as info:
+        # 1e300: r_m * m_p overflowed (a RuntimeWarning); the range is the parameter r_m's, as for --rm
+        with pytest.raises(InputError, match=r"r_m must be a finite number in \[1, 100000\]") as info:
             fn([1e-3], 1e-2, 10.0, 0.5, 0.5, r_m=r_m)
         assert len(str(info.value)) < 120  # a 400-digit r_m is quoted cut short
 
