@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import sys
 
 import click
@@ -76,15 +75,14 @@ class Command(click.Command):
             raise OneLineUsageError(exc.format_message()) from None
 
 
-_NP_SCALAR_REPR = re.compile(r"np\.(?:float|int)\d*\(([^()]*)\)")
-
-
 def fail(exc: Exception) -> click.ClickException:
     """One-line ``Error: ...`` (exit 1) from a library exception.
 
-    numpy >= 2 reprs scalars as ``np.float64(nan)``; show them as ``nan``.
+    The message is shown as it is (whitespace runs to one space): it may
+    quote the user's data, which must not be rewritten (a CSV cell
+    ``np.float64(0.5)`` was shown as ``'0.5' is not a number``).
     """
-    return click.ClickException(one_line(_NP_SCALAR_REPR.sub(r"\1", str(exc))))
+    return click.ClickException(one_line(exc))
 
 
 def library_errors() -> tuple[type[Exception], ...]:

@@ -323,3 +323,9 @@ def test_closed_stdin_is_not_a_file_named_stdin(tmp_path):
     r = subprocess.run([sys.executable, "-m", "dustmap", "classify", "--input", "-"], cwd=tmp_path, capture_output=True,
                        preexec_fn=lambda: os.close(0), env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=60)
     assert r.returncode == 1 and r.stderr.decode() == "Error: <stdin>: cannot read input (stdin is closed)\n" and r.stdout == b""
+
+
+def test_error_messages_quote_cells_as_they_are():
+    # a CSV written with numpy 2 reprs: the message said "'0.5' is not a number" (np.float64(...) was rewritten away)
+    r = run("classify", "--input", "-", input="m1,m2,v,phi1,phi2\nnp.float64(0.5),1e-3,10,0.15,0.15\n")
+    one_line_error(r, "column 'm1': 'np.float64(0.5)' is not a number")
