@@ -245,7 +245,9 @@ class _Spool:
             self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]).tobytes())
         self.n += len(next(iter(arrays.values())))
 
-    def replay(self, stream: NpzStream, rows: int = 1 << 20) -> None:
+    def replay(self, stream: NpzStream, rows: int = 1 << 16) -> None:
+        """Copy the spooled columns into ``stream``, ``rows`` at a time for all columns together
+        (an outcome row is ~50 columns: 1 Mi rows at a time held 400 MB)."""
         for f in self.files.values():
             f.close()
         handles = {name: open(os.path.join(self.dir.name, name), "rb") for name, _ in self.layout}

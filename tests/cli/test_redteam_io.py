@@ -329,3 +329,23 @@ def test_error_messages_quote_cells_as_they_are():
     # a CSV written with numpy 2 reprs: the message said "'0.5' is not a number" (np.float64(...) was rewritten away)
     r = run("classify", "--input", "-", input="m1,m2,v,phi1,phi2\nnp.float64(0.5),1e-3,10,0.15,0.15\n")
     one_line_error(r, "column 'm1': 'np.float64(0.5)' is not a number")
+
+
+def test_spool_replay_holds_a_bounded_block(tmp_path):
+    # stdin -> .npz replayed the spool 1 Mi rows of every column at once: 480 MB peak for an outcome batch
+    from dustmap.io.writers import _Spool
+
+    layout = [(f"c{k}", np.dtype("f8")) for k in range(50)]
+    spool = _Spool(layout, str(tmp_path))
+    for _ in range(3):
+        spool.append({name: np.zeros(50_000) for name, _ in layout})
+
+    class Stream:
+        most = 0
+
+        def append(self, arrays):
+            Stream.most = max(Stream.most, len(next(iter(arrays.values()))))
+
+    spool.replay(Stream())
+    spool.cleanup()
+    assert 0 < Stream.most <= 1 << 16 and os.listdir(tmp_path) == []
