@@ -64,20 +64,20 @@ def _add(report: CheckReport, row: int, fields, max_report: int) -> None:
 # --------------------------------------------------------------------------
 # JSON records
 # --------------------------------------------------------------------------
-def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None]) -> list[str]:
-    """The JSON text of the records of ``result`` as dustmap writes them (with ``meta`` and ``rows``)."""
+def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None], support: bool) -> list[str]:
+    """The JSON text of the records of ``result`` as dustmap writes them (with ``meta``, ``rows``, ``"support"``)."""
     if kind == "classify" and all(r is not None for r in rows) and rows == list(range(rows[0], rows[0] + len(rows))):
         from .jsonlines import classification_lines
 
-        return classification_lines(result, rows[0], json.dumps(meta, allow_nan=False))
+        return classification_lines(result, rows[0], json.dumps(meta, allow_nan=False), support=support)
     from .records import classification_record, outcome_record
 
     out = []
     for i, row in enumerate(rows):
         if kind == "classify":
-            rec = classification_record(result, i, meta, row)
+            rec = classification_record(result, i, meta, row, support=support)
         else:
-            rec = outcome_record(result, params, i, meta, row)
+            rec = outcome_record(result, params, i, meta, row, support=support)
         out.append(json.dumps(rec, allow_nan=False))
     return out
 
@@ -165,10 +165,11 @@ def _check_json_lines(path, params, rtol, chunk_rows, max_report) -> CheckReport
                 report = _start_report(path, head, params, "json")
                 meta = {k: head[k] for k in ("schema", "dustmap", "params")}
                 numbered = isinstance(head, dict) and "row" in head  # a batch: rows 1, 2, ... in order
+                support = "support" in head  # --support (batch) or a single collision
             arrays = _parse_inputs(path, lines, number + 1)
             rows = list(range(number + 1, number + 1 + len(lines))) if numbered else [None] * len(lines)
             result = _compute(report.kind, arrays, report.params, path, number + 1)
-            now = _regenerate(report.kind, result, report.params, meta, rows)
+            now = _regenerate(report.kind, result, report.params, meta, rows, support)
             for a, b in zip(lines, now):
                 number += 1
                 if a != b:
@@ -211,7 +212,8 @@ def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     arrays = _parse_inputs(path, [json.dumps(r) for r in records], 1)
     numbered = "row" in records[0]
     rows = list(range(1, len(records) + 1)) if numbered else [None] * len(records)
-    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params, path), report.params, report.stored_meta, rows)
+    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params, path), report.params, report.stored_meta, rows,
+                      "support" in records[0])
     for k, (rec, b) in enumerate(zip(records, now)):
         _add(report, k + 1, compare_values(rec, json.loads(b), rtol), max_report)
     report.records = len(records)
@@ -221,13 +223,15 @@ def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
 # --------------------------------------------------------------------------
 # tables: CSV and .npz
 # --------------------------------------------------------------------------
-def _table_spec(path, meta, params, fmt):
+def _table_spec(path, meta, params, fmt, names):
+    from .columns import SUPPORT_COLUMNS
     from .writers import BatchSpec
 
     report = _start_report(path, meta, params, fmt)
     if not report.kind.endswith("-table"):
         raise CheckError(f"{path}: schema {meta['schema']} is not a table")
-    return report, BatchSpec(report.kind[: -len("-table")], report.params)
+    support = all(name in names for name in SUPPORT_COLUMNS)  # written with --support
+    return report, BatchSpec(report.kind[: -len("-table")], report.params, support=support)
 
 
 def _check_header(path, names, spec) -> None:
@@ -249,9 +253,10 @@ def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
             meta = read_csv_meta(next(lines, "").rstrip("\r\n"))
             if meta is None:
                 raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
-            report, spec = _table_spec(path, meta, params, "csv")
             reader = csv.reader(lines)
-            _check_header(path, next(reader, []), spec)
+            header = next(reader, [])
+            report, spec = _table_spec(path, meta, params, "csv", header)
+            _check_header(path, header, spec)
             width = len(spec.names)
             for rows in _chunks((r for r in reader if r), chunk_rows, lambda r: sum(map(len, r)) + len(r)):
                 for k, r in enumerate(rows):
@@ -289,7 +294,7 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     meta, files = _npz_meta(path)
     if meta is None:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
-    report, spec = _table_spec(path, meta, params, "npz")
+    report, spec = _table_spec(path, meta, params, "npz", files)
     names = [f for f in files if f in spec.names or f in INPUT_COLUMNS]
     if len(names) == len(spec.names) and set(names) == set(spec.names):
         names = list(spec.names)  # the order of an archive's members carries no meaning (a re-saved dict)

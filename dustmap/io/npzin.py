@@ -32,10 +32,12 @@ def _zip_problem(exc: BaseException) -> str:
 class NpzReader(BatchReader):
     """Read the five arrays of an .npz file member by member, chunk by chunk."""
 
-    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, names: tuple[str, ...] = REQUIRED):
+    def __init__(self, source: str, chunk_rows: int = DEFAULT_CHUNK, names: tuple[str, ...] = REQUIRED,
+                 extra: tuple[str, ...] = ()):
         super().__init__(source, chunk_rows)
         self.unit = "rows"
         self.names = tuple(names)
+        self.extra = tuple(extra)  # optional arrays, read where the archive has them
 
     def _err(self, msg: str) -> BatchInputError:
         return BatchInputError(f"{self.source}: {msg}")
@@ -62,6 +64,7 @@ class NpzReader(BatchReader):
         try:
             names = [n for n in zf.namelist() if n.endswith(".npy")]
             members = {n[:-4]: n for n in names}
+            self.names += tuple(c for c in self.extra if c in members and c not in self.names)
             twice = sorted(m for m in members if m in self.names and names.count(members[m]) > 1)
             if twice:  # which one numpy.load reads is an accident of the zip directory
                 raise self._err(f"array '{twice[0]}' appears more than once in the archive")
@@ -127,7 +130,8 @@ class NpzReader(BatchReader):
     def __iter__(self) -> Iterator[Chunk]:
         start = 1
         for arrays in self.arrays():
-            chunk = Chunk(start, *(arrays[name].astype(np.float64) for name in REQUIRED))
+            extra = {k: arrays[k].astype(np.float64) for k in self.extra if k in arrays}
+            chunk = Chunk(start, *(arrays[name].astype(np.float64) for name in REQUIRED), extra=extra)
             start += len(chunk)
             yield chunk
 

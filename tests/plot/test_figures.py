@@ -1,12 +1,12 @@
-"""Drawing the regime maps (dustmap.plotting): golden images and the artists.
+"""Drawing the regime maps (dustmap.plot): golden images and the artists.
 
 Golden images live in tests/baseline/ and are compared by pytest-mpl (the
 repository's pytest addopts pass ``--mpl --mpl-baseline-path=tests/baseline``).
 
-* ``test_geometry_*``: a text-free rendering (no text, ticks or labels; one
-  image pixel per map pixel) of every panel, compared exactly (tolerance 0).
-  It contains only fills, hatching, lines and outlines, which render the same
-  across matplotlib versions.
+* ``test_geometry_*``: a text-free rendering (no text, ticks or labels) of
+  the exact geometry of every panel on a 200 x 200 pixel figure (and of the
+  ``--support`` contours on pC and of Fig. 10), compared exactly (tolerance
+  0).  It contains only filled paths, hatching, lines and outlines.
 * ``test_composite_figure`` / ``test_single_panel_figure``: the full figures
   with text, compared exactly only under the pinned matplotlib version
   (pyproject ``[test]`` extra: matplotlib==3.11.2), skipped otherwise, since
@@ -29,11 +29,12 @@ import matplotlib
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.text import Text
 
-from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, compute_panel, experiment_shapes
+from dustmap.maps import PANEL_ORDER, MapSettings, compute_all, compute_panel, exact_all, exact_panel, experiment_shapes
 from dustmap.model.params import load_params
 from dustmap.plot import (
     BOX_DASHES,
@@ -54,7 +55,7 @@ pinned_only = pytest.mark.skipif(
     reason=f"full-figure goldens are exact only under matplotlib {PINNED_MPL}",
 )
 
-GEOMETRY_RES = 200  # one map pixel per image pixel: Figure 2 x 2 in at 100 dpi
+GEOMETRY_RES = 200  # the raster test: one map pixel per image pixel, Figure 2 x 2 in at 100 dpi
 
 
 def _case_safe(panel: str) -> str:
@@ -64,6 +65,12 @@ def _case_safe(panel: str) -> str:
 
 @pytest.fixture(scope="module")
 def maps():
+    """The exact geometry of the eight panels (what the figures draw)."""
+    return exact_all(P)
+
+
+@pytest.fixture(scope="module")
+def rasters():
     return compute_all(P, MapSettings(resolution=300))
 
 
@@ -73,10 +80,28 @@ def maps():
 @pytest.mark.parametrize("panel", PANEL_ORDER, ids=[_case_safe(p) for p in PANEL_ORDER])
 @pytest.mark.mpl_image_compare(tolerance=0, style="default")
 def test_geometry(panel):
-    pm = compute_panel(panel, P, MapSettings(resolution=GEOMETRY_RES))
+    pm = exact_panel(panel, P)
     fig = Figure(figsize=(2.0, 2.0), dpi=100)
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     draw_panel(ax, pm, text=False)
+    return fig
+
+
+@pytest.mark.mpl_image_compare(tolerance=0, style="default")
+def test_geometry_support_pC():
+    """The --support contours on pC, text-free (no contour labels)."""
+    fig = Figure(figsize=(2.0, 2.0), dpi=100)
+    draw_panel(fig.add_axes((0.0, 0.0, 1.0, 1.0)), exact_panel("pC", P), text=False, support=True)
+    return fig
+
+
+@pytest.mark.mpl_image_compare(tolerance=0, style="default")
+def test_geometry_types():
+    """Fig. 10 (--types), text-free."""
+    from dustmap.plot import draw_types, types_figure
+
+    fig = types_figure(dpi=50)
+    draw_types(fig, P, text=False)
     return fig
 
 
@@ -105,12 +130,8 @@ def _panel_axes(pm, **kw):
     return fig, ax, draw_panel(ax, pm, **kw)
 
 
-@pytest.mark.parametrize("panel", PANEL_ORDER)
-def test_draw_panel_artists(maps, panel):
-    pm = maps[panel]
-    fig, ax, arts = _panel_axes(pm)
-    assert set(arts) >= {"fill", "hatch", "lines", "labels", "experiments", "title", "legend"}
-    # axes: velocity horizontal, mass vertical, log-log, the paper's ranges
+def _axes_checks(ax):
+    """Velocity horizontal, mass vertical, log-log, the paper's ranges and labels."""
     assert ax.get_xscale() == ax.get_yscale() == "log"
     assert ax.get_xlim() == pytest.approx((1e-4, 1e4))
     assert ax.get_ylim() == pytest.approx((1e-12, 1e2))
@@ -118,26 +139,55 @@ def test_draw_panel_artists(maps, panel):
     assert "mass" in ax.get_ylabel() and "[g]" in ax.get_ylabel()
     assert list(ax.get_xticks()) == [10.0**k for k in range(-4, 5, 2)]
     assert list(ax.get_yticks()) == [10.0**k for k in range(-12, 3, 2)]
-    # fill: one image pixel per map pixel, growth colours
-    rgb = arts["fill"].get_array()
-    assert rgb.shape == pm.shape + (3,)
-    colours = {tuple(c) for c in rgb.reshape(-1, 3).tolist()}
-    assert colours <= {tuple(int(h[i : i + 2], 16) for i in (1, 3, 5)) for h in GROWTH_COLOURS.values()}
-    # one label per region, covering every outcome
+
+
+def _label_and_box_checks(arts, panel, outcomes):
     texts = [t.get_text() for t in arts["labels"]]
-    named = {s for t in texts for s in t.split("/")}
-    assert named == pm.outcomes()
-    # hatching exactly where a probability applies
-    assert bool(arts["hatch"]) == bool(pm.hatched.any())
-    for patch in arts["hatch"]:
-        assert patch.get_hatch()
-    assert len(arts["lines"].get_segments()) > 0
-    # every experiment of the panel is drawn, numbered
+    assert {s for t in texts for s in t.split("/")} == outcomes  # one label per region, every outcome
     ids = sorted(arts["experiments"])
     assert ids == sorted({s.exp_id for s in experiment_shapes(panel)})
     for e_id, group in arts["experiments"].items():
-        numbers = [a for a in group if isinstance(a, Text) and a.get_text() == str(e_id)]
-        assert numbers, e_id
+        assert [a for a in group if isinstance(a, Text) and a.get_text() == str(e_id)], e_id
+
+
+@pytest.mark.parametrize("panel", PANEL_ORDER)
+def test_draw_panel_artists(maps, panel):
+    g = maps[panel]
+    fig, ax, arts = _panel_axes(g)
+    assert set(arts) >= {"fill", "hatch", "lines", "labels", "experiments", "support", "title", "legend"}
+    _axes_checks(ax)
+    # fill: one filled path per growth colour, covering exactly that colour's polygons
+    assert [p.get_facecolor()[:3] for p in arts["fill"]] == [
+        to_rgb(GROWTH_COLOURS[c]) for c in ("green", "yellow", "red") if c in {r.growth for r in g.regions}
+    ]
+    assert len(ax.images) == 0  # nothing rasterized
+    _label_and_box_checks(arts, panel, g.outcomes())
+    # hatching exactly where a probability applies, in the colour of the alternative
+    assert len(arts["hatch"]) == len({r.key.alt_growth for r in g.regions if r.alt})
+    for patch in arts["hatch"]:
+        assert patch.get_hatch() and patch.get_facecolor()[3] == 0
+    # the lines are the exact boundaries
+    assert len(arts["lines"].get_segments()) == len(g.boundaries)
+    for seg, b in zip(arts["lines"].get_segments(), g.boundaries):
+        assert np.allclose(seg[: len(b.points)], b.points, rtol=1e-15)
+    for t in arts["labels"]:  # each label sits inside its region
+        r = t.region
+        code = g.locate(r.v, r.m)
+        assert code == g.region(r.text, r.growth).key.code
+
+
+@pytest.mark.parametrize("panel", ["pP", "pC", "cc"])
+def test_draw_panel_artists_raster(rasters, panel):
+    pm = rasters[panel]
+    fig, ax, arts = _panel_axes(pm)
+    _axes_checks(ax)
+    rgb = arts["fill"].get_array()  # one image pixel per map pixel, growth colours
+    assert rgb.shape == pm.shape + (3,)
+    colours = {tuple(c) for c in rgb.reshape(-1, 3).tolist()}
+    assert colours <= {tuple(int(h[i : i + 2], 16) for i in (1, 3, 5)) for h in GROWTH_COLOURS.values()}
+    _label_and_box_checks(arts, panel, pm.outcomes())
+    assert bool(arts["hatch"]) == bool(pm.hatched.any())
+    assert len(arts["lines"].get_segments()) > 0
 
 
 def test_boxes_are_drawn_at_their_ranges(maps):
@@ -227,7 +277,7 @@ def test_saving_formats(maps, tmp_path):
 def test_plotting_does_not_import_pyplot():
     code = (
         "import sys, dustmap.plot as p, dustmap.maps as m; "
-        "f = p.panel_figure(dpi=30); p.draw_single(f, m.compute_panel('pp', settings=m.MapSettings(resolution=40))); "
+        "f = p.panel_figure(dpi=30); p.draw_single(f, m.exact_panel('pp'), support=True); "
         "import io; f.savefig(io.BytesIO(), format='png'); "
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
     )
