@@ -376,7 +376,8 @@ def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
     for col in now_cols:
         a, b = stored[col.name], col.values
         if b.dtype.kind == "f":
-            same = (a == b) | (np.abs(a - b) <= rtol * np.maximum(np.abs(a), np.abs(b)))
+            with np.errstate(invalid="ignore"):  # inf - inf (a support distance without an experiment) is NaN
+                same = (a == b) | (np.abs(a - b) <= rtol * np.maximum(np.abs(a), np.abs(b)))
         else:  # codes and flags exactly: a stored 0.5 is not code 0, a stored 2 not true
             same = a == b
         if not same.all():

@@ -244,3 +244,13 @@ def test_npz_members_in_another_order(stored):
     np.savez(resaved, **arrays)
     r = run("check", resaved)
     assert r.exit_code == 0 and "4 records checked, all agree" in r.output, r.output
+
+
+def test_npz_with_infinite_support_distances_checks_quietly(tmp_path):
+    # a support distance is inf where a panel has no experiment: inf - inf printed a RuntimeWarning in every check
+    out = tmp_path / "s.npz"
+    rows = "m1,m2,v,phi1,phi2\n1,1,100,0.8,0.8\n1e-3,1,200,0.15,0.64\n"  # cc: no experiment in the panel
+    assert run("outcome", "--input", "-", "--support", "-o", out, input=rows).exit_code == 0
+    assert np.isinf(np.load(out)["support_distance_dex"]).any()
+    r = run("check", out)  # warnings are errors in this suite
+    assert r.exit_code == 0 and "2 records checked, all agree" in r.output, r.output
