@@ -162,4 +162,7 @@ class NpzStream:
         self.fh.write(struct.pack("<IQHHIIQQQQ", 0x06064B50, 44, 45, 45, 0, 0, n, n, len(cd), cd_offset))
         self.fh.write(struct.pack("<IIQI", 0x07064B50, 0, z64, 1))
         self.fh.write(struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, min(n, 0xFFFF), min(n, 0xFFFF), 0xFFFFFFFF, 0xFFFFFFFF, 0))
-        self.fh.truncate()
+        try:
+            self.fh.truncate()
+        except OSError:  # a device written in place (-o x.npz -> /dev/null) cannot be truncated, nor needs to be
+            pass

@@ -307,6 +307,8 @@ class open_writer:
                 raise BatchInputError(f"{self.output}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
             fh = self._atomic.file
         try:
+            if self.fmt == "npz" and not fh.seekable():  # a FIFO written in place
+                raise BatchInputError(f"{self.output}: cannot write output (an .npz is written by seeking: a file, not a pipe)")
             if self.fmt == "csv":
                 self.writer = CsvWriter(fh, self.spec)
             elif self.fmt in ("json", "jsonl"):

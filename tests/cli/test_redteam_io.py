@@ -349,3 +349,22 @@ def test_spool_replay_holds_a_bounded_block(tmp_path):
     spool.replay(Stream())
     spool.cleanup()
     assert 0 < Stream.most <= 1 << 16 and os.listdir(tmp_path) == []
+
+
+def test_npz_output_on_a_device_or_a_pipe(tmp_path):
+    # -> /dev/null: "cannot write output (Invalid argument)" (truncate of a device); a FIFO: "(UnsupportedOperation)"
+    src = tmp_path / "in.csv"
+    src.write_text(GOOD)
+    (tmp_path / "null.npz").symlink_to("/dev/null")
+    assert run("classify", "--input", src, "-o", tmp_path / "null.npz").exit_code == 0
+    fifo = tmp_path / "pipe.npz"
+    os.mkfifo(fifo)
+    def read_all():
+        with open(fifo, "rb") as fh:
+            fh.read()
+
+    drain = threading.Thread(target=read_all, daemon=True)
+    drain.start()
+    one_line_error(run("classify", "--input", src, "-o", fifo), "an .npz is written by seeking: a file, not a pipe")
+    drain.join(5)
+    assert sorted(os.listdir(tmp_path)) == ["in.csv", "null.npz", "pipe.npz"]
