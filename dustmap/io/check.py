@@ -88,11 +88,14 @@ def compare_values(stored, now, rtol: float, path: str = "") -> list[tuple[str, 
 
     The meta keys count too: ``now`` is regenerated with the meta of the
     file's first record, so a record claiming another parameter set or schema
-    than the first one differs.
+    than the first one differs.  Keys of ``now`` that the stored record does
+    not have are not compared: within a schema version keys may be added
+    (docs/cli.md), so an output of an older dustmap lacks the newer ones; a
+    stored key that is missing now, or differs, is a difference.
     """
     if isinstance(stored, dict) and isinstance(now, dict):
         out = []
-        for k in sorted(set(stored) | set(now), key=lambda k: (k not in now, k)):
+        for k in sorted(stored, key=lambda k: (k not in now, k)):
             out += compare_values(stored.get(k), now.get(k), rtol, f"{path}.{k}" if path else k)
         return out
     if isinstance(stored, list) and isinstance(now, list):

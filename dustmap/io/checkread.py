@@ -235,10 +235,19 @@ def _table_spec(path, meta, params, fmt, names):
 
 
 def _check_header(path, names, spec) -> None:
-    if list(names) == list(spec.names):
+    """The stored columns must be this version's, in its order; columns it adds may be missing.
+
+    Within one schema version columns may be added, never removed or renamed
+    (docs/cli.md): an output of an older dustmap of the same schema lacks the
+    newer columns, which are then not compared.
+    """
+    names = list(names)
+    if names == list(spec.names):
         return
-    if list(names) == list(spec.names[len(INPUT_COLUMNS):]):
+    if names and names == [n for n in spec.names[len(INPUT_COLUMNS):] if n in names]:
         raise CheckError(f"{path}: written with --no-echo: the collisions are not in the file, nothing to recompute")
+    if names[: len(INPUT_COLUMNS)] == list(INPUT_COLUMNS) and names == [n for n in spec.names if n in names]:
+        return
     raise CheckError(f"{path}: the columns are not those of {spec.kind} (schema {spec.meta(True)['schema']})")
 
 
@@ -257,7 +266,7 @@ def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
             header = next(reader, [])
             report, spec = _table_spec(path, meta, params, "csv", header)
             _check_header(path, header, spec)
-            width = len(spec.names)
+            width = len(header)
             for rows in _chunks((r for r in reader if r), chunk_rows, lambda r: sum(map(len, r)) + len(r)):
                 for k, r in enumerate(rows):
                     if len(r) != width:
@@ -270,9 +279,10 @@ def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
                         raise CheckError(f"{path}: row {report.records + values + 1}: column '{name}': {not_a_number(col[values])}")
                     arrays.append(values)
                 result = _compute(spec.kind, arrays, report.params, path, report.records + 1)
-                now = [_texts(col) for col in spec.columns(Chunk(report.records + 1, *arrays), result)]
+                computed = {col.name: col for col in spec.columns(Chunk(report.records + 1, *arrays), result)}
+                now = [_texts(computed[name]) for name in header]  # the stored columns only
                 for k, row in enumerate(rows):
-                    fields = [(n, a, b[k]) for n, a, b in zip(spec.names, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
+                    fields = [(n, a, b[k]) for n, a, b in zip(header, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
                     _add(report, report.records + k + 1, fields, max_report)
                 report.records += len(rows)
         except csv.Error as exc:
@@ -295,16 +305,18 @@ def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     if meta is None:
         raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
     report, spec = _table_spec(path, meta, params, "npz", files)
-    names = [f for f in files if f in spec.names or f in INPUT_COLUMNS]
-    if len(names) == len(spec.names) and set(names) == set(spec.names):
-        names = list(spec.names)  # the order of an archive's members carries no meaning (a re-saved dict)
+    stored = set(f for f in files if f in spec.names or f in INPUT_COLUMNS)
+    names = [n for n in spec.names if n in stored]  # the order of an archive's members carries no meaning
+    if len(stored) != len([f for f in files if f in stored]):
+        names = [f for f in files if f in stored]  # a member given twice: let the header check say so
     _check_header(path, names, spec)
     _check_legends(path, report)
     try:
-        for arrays in NpzReader(str(path), chunk_rows, names=spec.names).arrays():
+        for arrays in NpzReader(str(path), chunk_rows, names=tuple(names)).arrays():
             inputs = [arrays[k].astype(float) for k in INPUT_COLUMNS]
             result = _compute(spec.kind, inputs, report.params, path, report.records + 1)
-            _compare_columns(report, spec.columns(Chunk(report.records + 1, *inputs), result), arrays, rtol, max_report)
+            cols = [c for c in spec.columns(Chunk(report.records + 1, *inputs), result) if c.name in stored]
+            _compare_columns(report, cols, arrays, rtol, max_report)
             report.records += inputs[0].size
     except ValueError as exc:  # BatchInputError
         raise CheckError(str(exc)) from None

@@ -136,3 +136,36 @@ def test_project_golden_outputs_check_clean():
     r = subprocess.run([sys.executable, "-m", "dustmap", "check", str(GOLDEN)], capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "all agree" in r.stdout
+
+
+def test_an_older_output_without_newer_keys_and_columns_checks_clean(src, tmp_path):
+    """Within a schema version keys and columns may be added: an output that lacks them still checks."""
+    out = tmp_path / "o.jsonl"
+    run("classify", "--input", src, "-o", out, "--support")
+    lines = [json.loads(x) for x in out.read_text().splitlines()]
+    for rec in lines:  # as an older dustmap would have written it: no in_model_domain
+        del rec["in_model_domain"]
+    out.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    r = run("check", out)
+    assert r.exit_code == 0, r.output
+    csv = tmp_path / "o.csv"
+    run("outcome", "--input", src, "-o", csv)
+    text = csv.read_text().splitlines()
+    header = text[1].split(",")
+    drop = header.index("in_model_domain")
+    csv.write_text("\n".join(text[:1] + [",".join(f for j, f in enumerate(line.split(",")) if j != drop) for line in text[1:]]) + "\n")
+    r = run("check", csv)
+    assert r.exit_code == 0 and "all agree" in r.output, r.output
+    npz = tmp_path / "o.npz"
+    run("classify", "--input", src, "-o", npz)
+    with np.load(npz) as d:
+        arrays = {k: d[k] for k in d.files if k != "in_model_domain"}
+    np.savez(npz, **arrays)
+    r = run("check", npz)
+    assert r.exit_code == 0 and "all agree" in r.output, r.output
+    # a stored key that is missing now is still a difference: rename one
+    rec = lines[0]
+    rec["label_old"] = rec["outcomes"][0].pop("label")
+    out.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    r = run("check", out)
+    assert r.exit_code == 1 and "row 1:" in r.output
