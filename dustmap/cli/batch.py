@@ -9,6 +9,7 @@ absent (:class:`dustmap.io.atomic.AtomicOutput`), on errors and interrupts alike
 from __future__ import annotations
 
 import os
+import stat
 import sys
 
 import click
@@ -39,7 +40,7 @@ def collision_command(name: str):
 
 def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path, output, chunk_size, no_echo, quiet, with_support):
     """Check the options of a collision command; run a batch, or return (values, params) of one collision."""
-    from .common import effective_params, parse_values
+    from .common import effective_params, parse_values, require_stdout
 
     parsed = parse_values(values, allow_none=input_path is not None, batch_hint=True)
     if jsonl and fmt not in (None, "json"):
@@ -50,6 +51,8 @@ def route(kind: str, values, params_path, set_items, r_m, fmt, jsonl, input_path
     if input_path is not None and fmt == "table":
         raise OneLineUsageError("--format table is for one collision; with --input use csv, json or --jsonl")
     params = effective_params(params_path, set_items, r_m)
+    if input_path is None or output in (None, "-"):
+        require_stdout()
     if input_path is not None:
         run_batch(kind, input_path, output, fmt, jsonl, chunk_size, quiet, no_echo, params, r_m, with_support)
         return None
@@ -94,12 +97,15 @@ def check_batch_options(input_path, output, chunk_size, no_echo, with_support=Fa
 
 
 def _same_file(input_path: str, output: str | None) -> bool:
-    if output in (None, "-") or input_path == "-":
+    """Is ``output`` the input file (also through a link, or as the file on stdin: ``--input - < f -o f``)?"""
+    if output in (None, "-"):
         return False
     try:
-        return os.path.samefile(input_path, output)
-    except OSError:
+        src = os.fstat(sys.stdin.fileno()) if input_path == "-" else os.stat(input_path)
+        out = os.stat(output)
+    except (OSError, ValueError, AttributeError):  # no such file, or no stdin
         return False
+    return stat.S_ISREG(src.st_mode) and (src.st_dev, src.st_ino) == (out.st_dev, out.st_ino)
 
 
 class _Progress:
@@ -143,7 +149,8 @@ def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_e
     from ..model.outcome import outcome
 
     if _same_file(input_path, output):
-        raise click.ClickException(f"{output}: is the input file; write the result to another file")
+        what = "the file on stdin" if input_path == "-" else "the input file"
+        raise click.ClickException(f"{output}: is {what}; write the result to another file")
     try:
         out_fmt = writers.output_format(output, fmt, jsonl)
         reader = batch.open_reader(input_path, chunk_size or batch.DEFAULT_CHUNK, stdin=sys.stdin)

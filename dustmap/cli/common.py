@@ -12,12 +12,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import sys
 
 import click
 
-from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options
+from ..io.yamlfile import parse_number as _decimal
+from ..io.yamlfile import clip, short
+from ..model.params import PARAM_SPECS, ParameterError, load_params, parse_set_options, validate_value
 
 __all__ = [
     "CONTEXT",
@@ -31,6 +32,10 @@ __all__ = [
     "effective_params",
     "parse_values",
     "is_number",
+    "parse_number",
+    "one_line",
+    "Decimal",
+    "require_stdout",
     "print_json",
     "console",
     "stderr_isatty",
@@ -44,10 +49,20 @@ COMMAND_CONTEXT = {**CONTEXT, "ignore_unknown_options": True}
 VALUE_NAMES = ("m1", "m2", "v", "phi1", "phi2")
 
 
+def one_line(text) -> str:
+    """``text`` as one line: runs of whitespace (newlines too) become one space, other control
+    characters are escaped (a file name or a header cell may hold a newline, a NUL or an ESC)."""
+    text = " ".join(str(text).split())
+    return text if text.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class OneLineUsageError(click.ClickException):
     """A usage error shown as a single ``Error: ...`` line (exit code 2, as click's)."""
 
     exit_code = 2
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
 
 
 class Command(click.Command):
@@ -60,16 +75,14 @@ class Command(click.Command):
             raise OneLineUsageError(exc.format_message()) from None
 
 
-_NP_SCALAR_REPR = re.compile(r"np\.(?:float|int)\d*\(([^()]*)\)")
-
-
 def fail(exc: Exception) -> click.ClickException:
     """One-line ``Error: ...`` (exit 1) from a library exception.
 
-    numpy >= 2 reprs scalars as ``np.float64(nan)``; show them as ``nan``.
+    The message is shown as it is (whitespace runs to one space): it may
+    quote the user's data, which must not be rewritten (a CSV cell
+    ``np.float64(0.5)`` was shown as ``'0.5' is not a number``).
     """
-    msg = _NP_SCALAR_REPR.sub(r"\1", " ".join(str(exc).split()))
-    return click.ClickException(msg)
+    return click.ClickException(one_line(exc))
 
 
 def library_errors() -> tuple[type[Exception], ...]:
@@ -83,6 +96,22 @@ def library_errors() -> tuple[type[Exception], ...]:
 # ---------------------------------------------------------------------------
 # --params / --set / --rm
 # ---------------------------------------------------------------------------
+class Decimal(click.ParamType):
+    """A number option read like every number dustmap reads (:func:`parse_number`: ``1e-3``,
+    ``.5``; not ``1_000`` or full-width digits); ``nan`` and ``inf`` are kept, for the callback
+    to name them as not finite."""
+
+    name = "float"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, float):
+            return value
+        number = parse_number(str(value))
+        if number is None:
+            self.fail(f"{short(str(value))} is not a number", param, ctx)
+        return number
+
+
 def _check_rm(ctx, param, value):
     if value is None:
         return None
@@ -102,7 +131,7 @@ def params_options(f):
     f = click.option(
         "--rm",
         "r_m",
-        type=float,
+        type=Decimal(),
         default=None,
         callback=_check_rm,
         metavar="R",
@@ -126,10 +155,14 @@ def params_options(f):
     return f
 
 
-def resolve_params(params_path, set_items):
-    """The Params of ``--params`` and ``--set``, or a one-line error."""
+def resolve_params(params_path, set_items, r_m=None):
+    """The Params of ``--params`` and ``--set``, or a one-line error (``r_m``: the ``--rm`` given
+    with them, which must not give r_m a second value)."""
     try:
-        return load_params(params_path, parse_set_options(list(set_items)) or None)
+        overrides = parse_set_options(list(set_items))
+        if r_m is not None and "r_m" in overrides:
+            raise ParameterError(f"--rm {r_m:g} and --set r_m={clip(overrides['r_m'])} give r_m twice; give one")
+        return load_params(params_path, overrides or None)
     except ParameterError as exc:
         raise fail(exc) from None
 
@@ -137,8 +170,12 @@ def resolve_params(params_path, set_items):
 def effective_params(params_path, set_items, r_m):
     """:func:`resolve_params` with ``--rm`` folded in, so an output's recorded parameter set
     (:meth:`~dustmap.Params.identity`) is the one in force."""
-    params = resolve_params(params_path, set_items)
+    params = resolve_params(params_path, set_items, r_m)
     if r_m is not None and r_m != params.r_m:
+        try:  # the range of the parameter r_m (a traceback from Params.replace before)
+            validate_value("r_m", r_m, "--rm")
+        except ParameterError as exc:
+            raise OneLineUsageError(f"Invalid value for '--rm': {str(exc).removeprefix('--rm: ')}") from None
         params = params.replace(r_m=r_m)
     return params
 
@@ -146,12 +183,18 @@ def effective_params(params_path, set_items, r_m):
 # ---------------------------------------------------------------------------
 # positional values
 # ---------------------------------------------------------------------------
+def parse_number(s: str) -> float | None:
+    """A positional value or option as a float, or None: decimal numbers only
+    (:func:`dustmap.io.yamlfile.parse_number`), and the words ``nan``/``inf``/``infinity``
+    (read as floats, so that the library names them as not finite)."""
+    number = _decimal(s)
+    if number is None and s.strip().lstrip("+-").lower() in ("nan", "inf", "infinity"):
+        number = float(s)
+    return number
+
+
 def is_number(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
+    return parse_number(s) is not None
 
 
 def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
@@ -168,10 +211,10 @@ def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
         raise OneLineUsageError(f"expected 5 values M1 M2 V PHI1 PHI2{hint}, got {len(values)}")
     out = []
     for name, s in zip(VALUE_NAMES, values):
-        try:
-            out.append(float(s))
-        except ValueError:
-            raise OneLineUsageError(f"{name} must be a number, got {s!r}") from None
+        number = parse_number(s)
+        if number is None:  # "1_000" and "１" are floats to Python, not numbers to dustmap
+            raise OneLineUsageError(f"{name} must be a number, got {short(s)}")
+        out.append(number)
     try:
         validate_inputs(*out)  # scalar check: messages without array indices
     except InputError as exc:
@@ -182,6 +225,13 @@ def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
 # ---------------------------------------------------------------------------
 # output
 # ---------------------------------------------------------------------------
+def require_stdout() -> None:
+    """A result that goes to stdout needs one: with stdout closed (``>&-``) it would be lost
+    while the command reports success."""
+    if sys.stdout is None:
+        raise click.ClickException("stdout: cannot write output (it is closed)")
+
+
 def print_json(obj, compact: bool = False) -> None:
     click.echo(json.dumps(obj, allow_nan=False, indent=None if compact else 2))
 

@@ -25,7 +25,6 @@ __all__ = ["CheckError", "Difference", "CheckReport", "check_file", "DEFAULT_RTO
 
 #: Default relative tolerance for numbers.
 DEFAULT_RTOL = 1e-9
-_META_KEYS = ("schema", "dustmap", "params")
 _KIND_OF = {schema: kind for kind, schema in SCHEMAS.items()}
 
 
@@ -64,10 +63,11 @@ class CheckReport:
     differing: int = 0
     differences: list[Difference] = field(default_factory=list)
     params_note: str | None = None
+    notes: list[str] = field(default_factory=list)  # differences of the whole file (e.g. an .npz legend)
 
     @property
     def ok(self) -> bool:
-        return self.differing == 0 and self.params_note is None
+        return self.differing == 0 and self.params_note is None and not self.notes
 
     def summary(self) -> str:
         from .. import __version__
@@ -84,12 +84,18 @@ def _close(a: float, b: float, rtol: float) -> bool:
 
 
 def compare_values(stored, now, rtol: float, path: str = "") -> list[tuple[str, Any, Any]]:
-    """The differing leaves of two JSON values: numbers to ``rtol``, everything else exactly."""
+    """The differing leaves of two JSON values: numbers to ``rtol``, everything else exactly.
+
+    The meta keys count too: ``now`` is regenerated with the meta of the
+    file's first record, so a record claiming another parameter set or schema
+    than the first one differs.  Keys of ``now`` that the stored record does
+    not have are not compared: within a schema version keys may be added
+    (docs/cli.md), so an output of an older dustmap lacks the newer ones; a
+    stored key that is missing now, or differs, is a difference.
+    """
     if isinstance(stored, dict) and isinstance(now, dict):
         out = []
-        for k in sorted(set(stored) | set(now), key=lambda k: (k not in now, k)):
-            if k in _META_KEYS and not path:
-                continue
+        for k in sorted(stored, key=lambda k: (k not in now, k)):
             out += compare_values(stored.get(k), now.get(k), rtol, f"{path}.{k}" if path else k)
         return out
     if isinstance(stored, list) and isinstance(now, list):
@@ -113,16 +119,16 @@ def resolve_params(stored_meta: dict, given=None, where: Path | None = None):
     """
     from ..model.params import ParameterError, available_params, load_params
 
-    stored = stored_meta.get("params") or {}
+    stored = stored_meta.get("params")
+    if not isinstance(stored, dict):
+        raise CheckError("the recorded parameter set is malformed; pass --params")
     if given is None:
         name, ov = stored.get("name"), stored.get("overrides") or {}
         if not isinstance(name, str) or not isinstance(ov, dict):
             raise CheckError("the recorded parameter set is malformed; pass --params")
-        path = Path(name)
-        if name not in available_params() and not path.exists() and where is not None and (where / path.name).exists():
-            path = where / path.name
+        source = name if name in available_params() else _recorded_file(name, where)
         try:
-            given = load_params(name if name in available_params() else path, ov or None)
+            given = load_params(source, ov or None)
         except ParameterError as exc:
             raise CheckError(f"the recorded parameter set cannot be loaded ({exc}); pass --params") from None
     note = None
@@ -132,6 +138,19 @@ def resolve_params(stored_meta: dict, given=None, where: Path | None = None):
             f"digest {str(stored.get('digest'))[:23]}..., now {given.name} {dict(given.overrides)} digest {given.digest()[:23]}..."
         )
     return given, note
+
+
+def _recorded_file(name: str, where: Path | None) -> Path:
+    """The recorded parameter file: as recorded, else beside the checked file; a regular file only
+    (a recorded FIFO or device would hang or flood the check of a file someone else wrote)."""
+    from .yamlfile import short
+
+    path = Path(name)
+    if not path.is_file() and where is not None and (where / path.name).is_file():
+        path = where / path.name
+    if not path.is_file():
+        raise CheckError(f"the recorded parameter file {short(name)} is not a file here, nor beside the checked file; pass --params")
+    return path
 
 
 def kind_of(meta: dict) -> str:

@@ -14,18 +14,19 @@ from pathlib import Path
 
 import numpy as np
 
-from .batch import Chunk
+from .batch import BatchInputError, Chunk
 from .check import CheckError, CheckReport, Difference, _close, compare_values, kind_of, resolve_params
 from .columns import INPUT_COLUMNS
 from .meta import CSV_META_PREFIX, read_csv_meta
+from .yamlfile import parse_number
 
 __all__ = ["FORMATS", "reader_for"]
 
 _SUFFIX = {".json": "json", ".jsonl": "jsonl", ".ndjson": "jsonl", ".csv": "csv", ".npz": "npz"}
-_ROW_INPUT = re.compile(
-    r'"row": (\d+), .*?"input": \{"m1": ([^,]+), "m2": ([^,]+), "v": ([^,]+), "phi1": ([^,]+), "phi2": ([^}]+)\}'
-)
+_INPUT = re.compile(r'"input": \{"m1": ([^,]+), "m2": ([^,]+), "v": ([^,]+), "phi1": ([^,]+), "phi2": ([^}]+)\}')
 _MAX_JSON_BYTES = 1 << 26
+#: Largest ``meta`` member of an .npz read (dustmap writes a few hundred bytes).
+_MAX_META_BYTES = 1 << 20
 
 
 def reader_for(path: Path) -> str:
@@ -35,15 +36,22 @@ def reader_for(path: Path) -> str:
     return fmt
 
 
-def _compute(kind: str, arrays, params):
-    from ..model.classify import classify
+def _compute(kind: str, arrays, params, path, first: int = 1):
+    """The library's result for the stored inputs; a stored input it refuses is named by its record number."""
+    from ..model.classify import InputError, classify, validate_inputs
     from ..model.outcome import outcome
+    from .batch import _first_bad_row
 
     fn = classify if kind in ("classify", "classify-table") else outcome
     try:
         return fn(*arrays, params=params)
-    except ValueError as exc:
-        raise CheckError(f"a stored input cannot be recomputed: {exc}") from None
+    except InputError:
+        k = _first_bad_row(arrays)
+        try:
+            validate_inputs(*(a[k] for a in arrays))
+        except InputError as exc:
+            raise CheckError(f"{path}: record {first + k}: the stored input cannot be recomputed: {exc}") from None
+        raise  # pragma: no cover - the chunk failed for a non-row reason
 
 
 def _add(report: CheckReport, row: int, fields, max_report: int) -> None:
@@ -74,68 +82,105 @@ def _regenerate(kind: str, result, params, meta: dict, rows: list[int | None], s
     return out
 
 
-def _parse_inputs(lines: list[str]):
-    """Rows and the five inputs of JSON record texts (a regex, json.loads where it does not match)."""
-    rows, values = [], []
-    for line in lines:
-        m = _ROW_INPUT.search(line)
-        if m is not None:
-            rows.append(int(m.group(1)))
-            values.append([float(x) for x in m.groups()[1:]])
-            continue
-        try:
-            rec = json.loads(line)
-            inp = rec["input"]
-            values.append([float(inp[k]) for k in INPUT_COLUMNS])
-            rows.append(rec.get("row"))
-        except (ValueError, KeyError, TypeError):
-            raise CheckError("a record has no 'input' (written with --no-echo?) or is not a dustmap record") from None
-    return rows, np.array(values, dtype=float).reshape(-1, 5).T
+def _parse_inputs(path, lines: list[str], first: int) -> np.ndarray:
+    """The five inputs of JSON record texts (a regex; json.loads where it does not match)."""
+    values = []
+    for k, line in enumerate(lines):
+        m = _INPUT.search(line)
+        got = [parse_number(x) for x in m.groups()] if m is not None else [None]
+        if None in got:
+            try:
+                inp = json.loads(line)["input"]
+                got = [inp[c] for c in INPUT_COLUMNS]
+            except (ValueError, KeyError, TypeError):
+                raise CheckError(
+                    f"{path}: record {first + k} has no 'input' (written with --no-echo?) or is not a dustmap record"
+                ) from None
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in got):
+                raise CheckError(f"{path}: record {first + k}: the stored input is not five numbers")
+        values.append(got)
+    return np.array(values, dtype=float).reshape(-1, 5).T
 
 
 def _json_chunks(path: Path, chunk_rows: int):
-    """Chunks of record texts of a JSON-lines file or a dustmap JSON array (one record per line)."""
-    with open(path, encoding="utf-8") as fh:
-        first = fh.readline()
+    """Chunks of record texts of a JSON-lines file or a dustmap JSON array (one record per line).
+
+    Lines are bounded (:func:`dustmap.io.csvin.bounded_lines`); a JSON array
+    must end with its closing ``]`` (else the file was cut short).
+    """
+    from .csvin import bounded_lines
+
+    with open(path, encoding="utf-8-sig") as fh:
+        lines = bounded_lines(fh, str(path))
+        first = next(lines, "")
         array = first.strip() == "["
-        if not array:
-            fh.seek(0)
-        chunk = []
-        for line in fh:
-            text = line.strip()
-            if array:
-                text = text.rstrip(",")
-                if text in ("]", ""):
-                    continue
-            elif not text:
-                continue
-            chunk.append(text)
-            if len(chunk) >= chunk_rows:
-                yield chunk
-                chunk = []
-        if chunk:
+        closed = False
+
+        def records():
+            nonlocal closed
+            if not array and first.strip():
+                yield first.strip()
+            for line in lines:
+                text = line.strip()
+                if array:
+                    if closed and text:
+                        raise CheckError(f"{path}: text after the closing ']' of the JSON array")
+                    closed = closed or text == "]"
+                    text = "" if closed else text.rstrip(",")
+                if text:
+                    yield text
+
+        yield from _chunks(records(), chunk_rows, len)
+        if array and not closed:
+            raise CheckError(f"{path}: the JSON array has no closing ']' (the file was cut short?)")
+
+
+def _chunks(items, chunk_rows: int, size):
+    """Lists of consecutive ``items``: at most ``chunk_rows`` of them, and a chunk ends once its
+    ``size`` (characters) reaches :data:`dustmap.io.csvin.CHUNK_CHARS`, as the batch reader's chunks
+    do (long lines must not make a chunk of ``chunk_rows`` a memory hog)."""
+    from . import csvin
+
+    chunk, chars = [], 0
+    for item in items:
+        chunk.append(item)
+        chars += size(item)
+        if len(chunk) >= chunk_rows or chars >= csvin.CHUNK_CHARS:
             yield chunk
+            chunk, chars = [], 0
+    if chunk:
+        yield chunk
 
 
 def _check_json_lines(path, params, rtol, chunk_rows, max_report) -> CheckReport:
     report = None
     number = 0
-    for lines in _json_chunks(path, chunk_rows):
-        if report is None:
-            try:
-                head = json.loads(lines[0])
-            except ValueError:
-                raise CheckError(f"{path}: not a dustmap JSON output") from None
-            report = _start_report(path, head, params, "json")
-            meta = {k: head[k] for k in ("schema", "dustmap", "params")}
-            support = "support" in head  # --support (batch) or a single collision
-        rows, arrays = _parse_inputs(lines)
-        now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, meta, rows, support)
-        for k, (a, b) in enumerate(zip(lines, now)):
-            number += 1
-            if a != b:
-                _add(report, rows[k] if rows[k] is not None else number, compare_values(json.loads(a), json.loads(b), rtol), max_report)
-        report.records += len(lines)
+    try:
+        for lines in _json_chunks(path, chunk_rows):
+            if report is None:
+                try:
+                    head = json.loads(lines[0])
+                except ValueError:
+                    raise CheckError(f"{path}: not a dustmap JSON output") from None
+                report = _start_report(path, head, params, "json")
+                meta = {k: head[k] for k in ("schema", "dustmap", "params")}
+                numbered = isinstance(head, dict) and "row" in head  # a batch: rows 1, 2, ... in order
+                support = "support" in head  # --support (batch) or a single collision
+            arrays = _parse_inputs(path, lines, number + 1)
+            rows = list(range(number + 1, number + 1 + len(lines))) if numbered else [None] * len(lines)
+            result = _compute(report.kind, arrays, report.params, path, number + 1)
+            now = _regenerate(report.kind, result, report.params, meta, rows, support)
+            for a, b in zip(lines, now):
+                number += 1
+                if a != b:
+                    try:
+                        stored = json.loads(a)
+                    except ValueError:
+                        raise CheckError(f"{path}: record {number} is not JSON (the file was cut short or edited?)") from None
+                    _add(report, number, compare_values(stored, json.loads(b), rtol), max_report)
+            report.records += len(lines)
+    except BatchInputError as exc:  # an over-long line
+        raise CheckError(str(exc)) from None
     if report is None:
         raise CheckError(f"{path}: no records")
     return report
@@ -150,25 +195,27 @@ def _start_report(path, head: dict, params, fmt: str) -> CheckReport:
 
 
 def _check_json(path, params, rtol, chunk_rows, max_report) -> CheckReport:
-    with open(path, encoding="utf-8") as fh:
-        first = fh.readline().strip()
+    with open(path, encoding="utf-8-sig") as fh:
+        first = fh.readline(1 << 20).strip()
     if first == "[" or first.startswith("{\"schema\""):  # dustmap's batch layout: one record per line
         return _check_json_lines(path, params, rtol, chunk_rows, max_report)
     if Path(path).stat().st_size > _MAX_JSON_BYTES:
         raise CheckError(f"{path}: a pretty-printed JSON file larger than 64 MiB; write batches as JSON lines")
     try:
-        doc = json.loads(Path(path).read_text(encoding="utf-8"))
+        doc = json.loads(Path(path).read_text(encoding="utf-8-sig"))
     except ValueError as exc:
         raise CheckError(f"{path}: not JSON ({exc})") from None
     records = doc if isinstance(doc, list) else [doc]
     if not records:
         raise CheckError(f"{path}: no records")
     report = _start_report(path, records[0], params, "json")
-    lines = [json.dumps(r) for r in records]
-    rows, arrays = _parse_inputs(lines)
-    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params), report.params, report.stored_meta, rows, "support" in records[0])
+    arrays = _parse_inputs(path, [json.dumps(r) for r in records], 1)
+    numbered = "row" in records[0]
+    rows = list(range(1, len(records) + 1)) if numbered else [None] * len(records)
+    now = _regenerate(report.kind, _compute(report.kind, arrays, report.params, path), report.params, report.stored_meta, rows,
+                      "support" in records[0])
     for k, (rec, b) in enumerate(zip(records, now)):
-        _add(report, rows[k] if rows[k] is not None else k + 1, compare_values(rec, json.loads(b), rtol), max_report)
+        _add(report, k + 1, compare_values(rec, json.loads(b), rtol), max_report)
     report.records = len(records)
     return report
 
@@ -188,105 +235,74 @@ def _table_spec(path, meta, params, fmt, names):
 
 
 def _check_header(path, names, spec) -> None:
-    if list(names) == list(spec.names):
+    """The stored columns must be this version's, in its order; columns it adds may be missing.
+
+    Within one schema version columns may be added, never removed or renamed
+    (docs/cli.md): an output of an older dustmap of the same schema lacks the
+    newer columns, which are then not compared.
+    """
+    names = list(names)
+    if names == list(spec.names):
         return
-    if list(names) == list(spec.names[len(INPUT_COLUMNS):]):
+    if names and names == [n for n in spec.names[len(INPUT_COLUMNS):] if n in names]:
         raise CheckError(f"{path}: written with --no-echo: the collisions are not in the file, nothing to recompute")
+    if names[: len(INPUT_COLUMNS)] == list(INPUT_COLUMNS) and names == [n for n in spec.names if n in names]:
+        return
     raise CheckError(f"{path}: the columns are not those of {spec.kind} (schema {spec.meta(True)['schema']})")
 
 
 def _check_csv(path, params, rtol, chunk_rows, max_report) -> CheckReport:
+    from .csvin import bounded_lines, decimal_column, not_a_number
     from .writers import _texts
 
-    with open(path, encoding="utf-8", newline="") as fh:
-        meta = read_csv_meta(fh.readline().rstrip("\r\n"))
-        if meta is None:
-            raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
-        reader = csv.reader(fh)
-        header = next(reader, [])
-        report, spec = _table_spec(path, meta, params, "csv", header)
-        _check_header(path, header, spec)
-        while True:
-            rows = [r for _, r in zip(range(chunk_rows), reader) if r]
-            if not rows:
-                break
-            arrays = [np.array([r[j] for r in rows], dtype=float) for j in range(5)]
-            result = _compute(spec.kind, arrays, report.params)
-            now = [_texts(col) for col in spec.columns(Chunk(report.records + 1, *arrays), result)]
-            for k, row in enumerate(rows):
-                fields = [(n, a, b[k]) for n, a, b in zip(spec.names, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
-                _add(report, report.records + k + 1, fields, max_report)
-            report.records += len(rows)
+    with open(path, encoding="utf-8-sig", newline="") as fh:
+        lines = bounded_lines(fh, str(path))
+        reader = None
+        try:
+            meta = read_csv_meta(next(lines, "").rstrip("\r\n"))
+            if meta is None:
+                raise CheckError(f"{path}: no '{CSV_META_PREFIX.strip()} {{...}}' meta line; not a dustmap CSV output of this version")
+            reader = csv.reader(lines)
+            header = next(reader, [])
+            report, spec = _table_spec(path, meta, params, "csv", header)
+            _check_header(path, header, spec)
+            width = len(header)
+            for rows in _chunks((r for r in reader if r), chunk_rows, lambda r: sum(map(len, r)) + len(r)):
+                for k, r in enumerate(rows):
+                    if len(r) != width:
+                        raise CheckError(f"{path}: row {report.records + k + 1} has {len(r)} fields, the header {width} (the file was cut short or edited?)")
+                arrays = []
+                for j, name in enumerate(INPUT_COLUMNS):
+                    col = [r[j] for r in rows]
+                    values = decimal_column(col)
+                    if isinstance(values, int):
+                        raise CheckError(f"{path}: row {report.records + values + 1}: column '{name}': {not_a_number(col[values])}")
+                    arrays.append(values)
+                result = _compute(spec.kind, arrays, report.params, path, report.records + 1)
+                computed = {col.name: col for col in spec.columns(Chunk(report.records + 1, *arrays), result)}
+                now = [_texts(computed[name]) for name in header]  # the stored columns only
+                for k, row in enumerate(rows):
+                    fields = [(n, a, b[k]) for n, a, b in zip(header, row, now) if a != b[k] and not _same_number(a, b[k], rtol)]
+                    _add(report, report.records + k + 1, fields, max_report)
+                report.records += len(rows)
+        except csv.Error as exc:
+            line = reader.line_num + 1 if reader is not None else 1  # the reader starts after the meta line
+            raise CheckError(f"{path}: malformed CSV at line {line}: {exc}") from None
+        except BatchInputError as exc:  # an over-long line
+            raise CheckError(str(exc)) from None
     return report
 
 
 def _same_number(a: str, b: str, rtol: float) -> bool:
-    try:
-        return _close(float(a), float(b), rtol)
-    except ValueError:
-        return False
-
-
-def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
-    from .npzin import NpzReader
-
-    meta, files = _npz_meta(path)
-    if meta is None:
-        raise CheckError(f"{path}: no 'meta' member; not a dustmap .npz output of this version")
-    report, spec = _table_spec(path, meta, params, "npz", files)
-    _check_header(path, [f for f in files if f in spec.names or f in INPUT_COLUMNS], spec)
-    try:
-        for arrays in NpzReader(str(path), chunk_rows, names=spec.names).arrays():
-            inputs = [arrays[k].astype(float) for k in INPUT_COLUMNS]
-            result = _compute(spec.kind, inputs, report.params)
-            _compare_columns(report, spec.columns(Chunk(report.records + 1, *inputs), result), arrays, rtol, max_report)
-            report.records += inputs[0].size
-    except ValueError as exc:  # BatchInputError
-        raise CheckError(str(exc)) from None
-    return report
-
-
-def _npz_meta(path):
-    """The meta mapping (or None) and the member names of an .npz, read with zipfile (no pickles)."""
-    import zipfile
-
-    try:
-        with zipfile.ZipFile(path) as zf:
-            files = [n[:-4] for n in zf.namelist() if n.endswith(".npy")]
-            if "meta" not in files:
-                return None, files
-            with zf.open("meta.npy") as fh:
-                arr = np.lib.format.read_array(fh, allow_pickle=False)
-        return json.loads(arr.item()), files
-    except (zipfile.BadZipFile, OSError, ValueError, KeyError, EOFError) as exc:
-        raise CheckError(f"{path}: not a dustmap .npz output ({exc.__class__.__name__})") from None
-
-
-def _compare_columns(report, now_cols, stored, rtol, max_report) -> None:
-    """Column-wise comparison of one chunk: codes and flags exactly, numbers to ``rtol``."""
-    masks = {}
-    for col in now_cols:
-        a, b = stored[col.name], col.values
-        if b.dtype.kind == "f":
-            same = (a == b) | (np.abs(a - b) <= rtol * np.maximum(np.abs(a), np.abs(b)))
-        else:
-            same = a.astype(np.int64) == b.astype(np.int64)
-        if not same.all():
-            masks[col.name] = (col, ~same)
-    if not masks:
-        return
-    rows = np.flatnonzero(np.logical_or.reduce([m for _, m in masks.values()]))
-    report.differing += rows.size
-    for i in rows[: max(0, max_report - len(report.differences))]:
-        fields = []
-        for name, (col, mask) in masks.items():
-            if mask[i]:
-                a, b = stored[name][i].item(), col.values[i].item()
-                if col.legend is not None:
-                    a, b = col.legend[int(a)], col.legend[int(b)]
-                fields.append((name, a, b))
-        report.differences.append(Difference(report.records + int(i) + 1, fields))
+    x, y = parse_number(a), parse_number(b)
+    return x is not None and y is not None and _close(x, y, rtol)
 
 
 #: format -> checker(path, params, rtol, chunk_rows, max_report).
+def _check_npz(path, params, rtol, chunk_rows, max_report) -> CheckReport:
+    from .checknpz import check_npz
+
+    return check_npz(path, params, rtol, chunk_rows, max_report)
+
+
 FORMATS = {"json": _check_json, "jsonl": _check_json_lines, "csv": _check_csv, "npz": _check_npz}

@@ -26,7 +26,7 @@ from typing import IO
 
 import numpy as np
 
-from .atomic import AtomicOutput
+from .atomic import AtomicOutput, signals_deferred
 from .batch import BatchInputError, Chunk
 from .columns import (
     CLASSIFY_COLUMNS,
@@ -217,6 +217,10 @@ class NpzWriter(_Writer):
             else:
                 self.spool = _Spool(self._layout(), self.spool_dir)
         target = self.stream if self.stream is not None else self.spool
+        if self.stream is not None and self.stream.n + len(chunk) > self.stream.capacity:
+            raise BatchInputError(
+                f"the input has more rows than the {self.stream.capacity} counted before the run (is it being written to?)"
+            )
         target.append({c.name: c.values for c in self.spec.columns(chunk, result)})
 
     def close(self):
@@ -238,8 +242,15 @@ class _Spool:
 
     def __init__(self, layout, where: str | None):
         self.layout = layout
-        self.dir = tempfile.TemporaryDirectory(prefix=".dustmap-spool-", dir=where)
-        self.files = {name: open(os.path.join(self.dir.name, name), "wb") for name, _ in layout}
+        with signals_deferred():  # the folder exists only with its name remembered
+            self.dir = tempfile.TemporaryDirectory(prefix=".dustmap-spool-", dir=where)
+        self.files = {}
+        try:
+            for name, _ in layout:
+                self.files[name] = open(os.path.join(self.dir.name, name), "wb")
+        except BaseException:
+            self.cleanup()
+            raise
         self.dtypes = dict(layout)
         self.n = 0
 
@@ -248,7 +259,9 @@ class _Spool:
             self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]).tobytes())
         self.n += len(next(iter(arrays.values())))
 
-    def replay(self, stream: NpzStream, rows: int = 1 << 20) -> None:
+    def replay(self, stream: NpzStream, rows: int = 1 << 16) -> None:
+        """Copy the spooled columns into ``stream``, ``rows`` at a time for all columns together
+        (an outcome row is ~50 columns: 1 Mi rows at a time held 400 MB)."""
         for f in self.files.values():
             f.close()
         handles = {name: open(os.path.join(self.dir.name, name), "rb") for name, _ in self.layout}
@@ -293,12 +306,19 @@ class open_writer:
             except OSError as exc:
                 raise BatchInputError(f"{self.output}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
             fh = self._atomic.file
-        if self.fmt == "csv":
-            self.writer = CsvWriter(fh, self.spec)
-        elif self.fmt in ("json", "jsonl"):
-            self.writer = JsonWriter(fh, self.spec, lines=self.fmt == "jsonl")
-        else:
-            self.writer = NpzWriter(fh, self.spec, self.capacity, str(self._atomic.target.parent))
+        try:
+            if self.fmt == "npz" and not fh.seekable():  # a FIFO written in place
+                raise BatchInputError(f"{self.output}: cannot write output (an .npz is written by seeking: a file, not a pipe)")
+            if self.fmt == "csv":
+                self.writer = CsvWriter(fh, self.spec)
+            elif self.fmt in ("json", "jsonl"):
+                self.writer = JsonWriter(fh, self.spec, lines=self.fmt == "jsonl")
+            else:
+                self.writer = NpzWriter(fh, self.spec, self.capacity, str(self._atomic.target.parent))
+        except BaseException:  # __exit__ runs only after a successful __enter__
+            if self._atomic is not None:
+                self._atomic.discard()
+            raise
         return self.writer
 
     def __exit__(self, exc_type, exc, tb):
@@ -306,12 +326,14 @@ class open_writer:
             if exc_type is None:
                 self.writer.close()
         except BaseException:  # a failed close (full disk, interrupt): nothing is kept
-            self.writer.abort()
-            if self._atomic is not None:
-                self._atomic.discard()
+            with signals_deferred():
+                self.writer.abort()
+                if self._atomic is not None:
+                    self._atomic.discard()
             raise
         if exc_type is not None:
-            self.writer.abort()
+            with signals_deferred():
+                self.writer.abort()
         if self._atomic is not None:
             self._atomic.__exit__(exc_type, exc, tb)
         else:

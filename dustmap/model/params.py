@@ -46,6 +46,7 @@ __all__ = [
     "default_params_path",
     "params_path",
     "parse_set_options",
+    "validate_value",
 ]
 
 
@@ -59,6 +60,9 @@ SCHEMA = "dustmap-params/1"
 #: Name of the default parameter set.
 DEFAULT_SET = "guettler2010"
 _SET_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+#: Most vertices of the Exp 18 polygon (the paper's has 6): bounds the one-line check (quadratic in
+#: the vertices) and the cost of every light pC collision (linear in them).
+MAX_VERTICES = 1000
 _PY_TYPE = {"float": float, "floats": tuple, "choice": str}
 
 
@@ -199,15 +203,22 @@ def _validate_one(key: str, value: Any, where: str) -> Any:
     if spec.kind == "floats":
         if not isinstance(value, (list, tuple)):
             raise ParameterError(f"{where}: parameter '{key}' must be a list of numbers, got {short(value)}")
+        if not 3 <= len(value) <= MAX_VERTICES:
+            raise ParameterError(f"{where}: parameter '{key}' needs 3 to {MAX_VERTICES} vertices, got {len(value)}")
         vals = tuple(_coerce_float(key, x, where) for x in value)
-        if len(vals) < 3:
-            raise ParameterError(f"{where}: parameter '{key}' needs at least 3 vertices, got {len(vals)}")
         for x in vals:
             _check_bounds(key, x, spec.bounds, where)
         return vals
     if not isinstance(value, str) or value not in spec.choices:
         raise ParameterError(f"{where}: parameter '{key}' must be one of {', '.join(spec.choices)}; got {short(value)}")
     return value
+
+
+def validate_value(key: str, value: Any, where: str) -> Any:
+    """``value`` of parameter ``key`` validated (number, list or choice, in its range), or a
+    :class:`ParameterError` that starts with ``where`` (e.g. ``"--rm"``)."""
+    _check_keys({key: value}, where)
+    return _validate_one(key, value, where)
 
 
 def _build(raw: Mapping[str, Any], where: str):
@@ -371,6 +382,8 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
         Naming the file and key for unknown, missing, mistyped or out-of-range
         entries, or a malformed file.
     """
+    if isinstance(source, str) and not source.strip():
+        raise ParameterError("the parameter set is an empty name; give a shipped set's name or a file")
     if source is None:
         params = _load_named(DEFAULT_SET)
     elif _is_set_name(source):
@@ -388,7 +401,7 @@ def load_params(source: str | Path | None = None, overrides: Mapping[str, Any] |
 
 
 def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
-    """Turn ``["KEY=VALUE", ...]`` into a dict, rejecting malformed items."""
+    """Turn ``["KEY=VALUE", ...]`` into a dict, rejecting malformed items and keys given twice."""
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
@@ -397,5 +410,7 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
         k = k.strip()
         if k not in PARAM_SPECS:
             raise ParameterError(f"--set: unknown parameter key {short(k)}")
+        if k in out:  # as a key given twice in a parameter file: an error, not "the last one wins"
+            raise ParameterError(f"--set: parameter '{k}' is given twice ({short(out[k])} and {short(v.strip())})")
         out[k] = v.strip()
     return out
