@@ -24,6 +24,7 @@ print("\nPROBE " + json.dumps(sorted(m for m in sys.modules if m.split(".")[0] =
 @pytest.mark.parametrize("args", [["classify", "1e-3", "1", "200", "0.15", "0.64", "--format", "json"], ["outcome", "1e-3", "1", "200", "0.15", "0.64"]])
 def test_cli_does_not_import_pairs_or_numba(args):
     env = dict(os.environ)
+    env.pop("DUSTMAP_KERNEL", None)  # the default (auto): numba stays unloaded
     env["PYTHONPATH"] = os.pathsep.join([str(REPO)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
     proc = subprocess.run([sys.executable, "-c", PROBE, *args], env=env, capture_output=True, text=True, timeout=120)
     assert "Traceback" not in proc.stderr, proc.stderr
