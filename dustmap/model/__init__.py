@@ -13,6 +13,11 @@ Modules, in dependency order (each imports only those above it):
 * :mod:`~dustmap.model.outcome` -- classification plus products of every branch.
 * :mod:`~dustmap.model.scalar` -- the scalar path of classify/outcome for one collision.
 * :mod:`~dustmap.model.pairs` -- :class:`~dustmap.Pairs`: fixed pairs, new velocities.
+* :mod:`~dustmap.model.kernel` -- the optional compiled kernel for large batches
+  (``dustmap[fast]``; ``kernel_source`` generates it from the rule tables,
+  ``kernel_forms`` its guarded comparisons, ``kernel_template`` its fixed
+  lines, ``kernel_batch`` runs a batch, ``kernel_pairs`` is the compiled pass
+  of Pairs).
 
 Helpers: :mod:`~dustmap.model.xmath` (functions bit-identical on floats and
 arrays), :mod:`~dustmap.model.conditions` (the language of the rule tables),
