@@ -26,15 +26,25 @@ from ..model.classify import MODEL_MASS_RANGE, MODEL_VELOCITY_RANGE, VELOCITY_LI
 from ..model.classify import classify as _classify
 from ..model.outcome import compute_products
 from ..model.outcomes import LABELS
+from ..model.parameters import PARAM_SPECS
 from ..model.params import Params, load_params
 from .mapping import B1_BREAKUP, WEIGHTINGS, BranchProducts, branch_products, branch_weights, clipped, combine, needs_products
 
-__all__ = ["Coupling", "CouplingStats", "CouplingWarning", "R_M_TOLERANCE", "DOMAIN_POLICIES", "prepare_pairs"]
+__all__ = ["Coupling", "CouplingStats", "CouplingWarning", "R_M_TOLERANCE", "DOMAIN_POLICIES", "grid_r_m", "prepare_pairs"]
 
 #: Relative widening of r_m on a grid: pairs whose mass ratio is r_m up to
 #: round-off (10 +- 1 ulp on a grid with a whole number of bins per decade)
 #: are similar-sized, as m_t <= r_m m_p says in exact arithmetic (D24).
 R_M_TOLERANCE = 1e-9
+
+
+def grid_r_m(r_m: float) -> float:
+    """r_m widened by :data:`R_M_TOLERANCE` for a mass grid (D24), at most the top of the
+    parameter's range (1e5), which is the largest r_m :func:`dustmap.classify` accepts: at
+    r_m = 1e5 a ratio of 1e5 + 1 ulp stays different-sized."""
+    return min(float(r_m) * (1.0 + R_M_TOLERANCE), max(float(r_m), PARAM_SPECS["r_m"].bounds[1]))
+
+
 #: What to do when a colliding pair has a mass outside the model's domain (1e-12 .. 1e2 g).
 DOMAIN_POLICIES = ("warn", "refuse", "ignore")
 
@@ -111,7 +121,7 @@ class Coupling:
     params : Params, optional
         dustmap parameter set; default Güttler et al. (2010) Table 2.
     r_m : float, optional
-        Critical mass ratio; default ``params.r_m * (1 + R_M_TOLERANCE)`` (D24).
+        Critical mass ratio; default ``grid_r_m(params.r_m)``, ``params.r_m * (1 + R_M_TOLERANCE)`` (D24).
     erosion : (Nm, Nm) bool array_like, optional
         True at [j, i] (j < i) where DustPy's frag channel is erosion rather
         than full fragmentation.  Default: dustmap's different-sized pairs,
@@ -145,7 +155,7 @@ class Coupling:
         if not (np.isfinite(X) and X >= 0):
             raise ValueError(f"excavated_mass must be a finite number >= 0, got {excavated_mass!r}")
         self.params = load_params() if params is None else params
-        self.r_m = float(self.params.r_m * (1.0 + R_M_TOLERANCE) if r_m is None else r_m)
+        self.r_m = grid_r_m(self.params.r_m) if r_m is None else float(r_m)
         self.m, self.excavated_mass = m, X
         self.weighting, self.b1_breakup, self.domain, self.prepared = weighting, b1_breakup, domain, prepared
         self._ju, self._iu = np.triu_indices(m.size)

@@ -97,10 +97,10 @@ def open_collisions(source: str, radius_au: float | None = None, mass_weighted: 
             raise BatchInputError(f"{source}: a DustPy snapshot needs a radius (--radius AU)")
         cell = read_cell(source, radius_au)
         if r_m is None:
-            from ..dustpy.coupling import R_M_TOLERANCE
+            from ..dustpy.coupling import grid_r_m
             from ..model.params import load_params
 
-            r_m = float((load_params() if params is None else params).r_m) * (1.0 + R_M_TOLERANCE)
+            r_m = grid_r_m((load_params() if params is None else params).r_m)
         unit = "g cm^-2 s^-1" if mass_weighted else "cm^-2 s^-1"
         what = "projectile mass rate" if mass_weighted else "collision rate"
         return CollisionInput(source, "snapshot", _SnapshotReader(source, cell),

@@ -16,11 +16,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..model.classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS
 from ..model.collision_types import TYPES, type_description
+from ..model.parameters import PARAM_SPECS
 from ..model.params import Params
 
 __all__ = [
     "MAX_RESOLUTION",
+    "MIN_SPAN_DEX",
     "PANEL_ORDER",
     "PANEL_GRID",
     "MapSettings",
@@ -42,6 +45,9 @@ PANEL_ORDER: tuple[str, ...] = tuple(name for row in PANEL_GRID for name in row)
 
 #: Largest grid accepted (10^8 pixels per panel, about 1.2 GB of arrays).
 MAX_RESOLUTION = 10000
+#: Narrowest axis window [dex]: the exact geometry merges lines closer than 1e-11 dex
+#: (``dustmap.maps.exact`` SNAP) and polishes crossings to 1e-14 dex, so a window must be far wider.
+MIN_SPAN_DEX = 1e-6
 
 
 def panel_is_different(panel: str) -> bool:
@@ -112,6 +118,11 @@ def _finite_positive(name: str, value) -> float:
     return x
 
 
+def _num(x: float) -> str:
+    """A value as given, short where that is exact: 10.000001 must not read "10" next to a limit of 10."""
+    return f"{x:g}" if float(f"{x:g}") == x else repr(float(x))
+
+
 def validate_settings(settings: MapSettings, params: Params) -> float:
     """Check the held-fixed assumptions against the parameter set.
 
@@ -140,30 +151,46 @@ def validate_settings(settings: MapSettings, params: Params) -> float:
         hi = _finite_positive(f"{name} max", hi)
         if not lo < hi:
             raise ValueError(f"{name} must have min < max, got {rng!r}")
+        limits, unit = (MASS_LIMITS, "g") if name == "m_range" else (VELOCITY_LIMITS, "cm/s")
+        if not (limits[0] <= lo and hi <= limits[1]):
+            raise ValueError(f"{name} must lie within the inputs dustmap.classify accepts, "
+                             f"{limits[0]:g} .. {limits[1]:g} {unit}, got {rng!r}")
+        if not math.log10(hi) - math.log10(lo) >= MIN_SPAN_DEX:
+            raise ValueError(f"{name} must span at least {MIN_SPAN_DEX:g} dex, got {rng!r}")
     r_m = params.r_m
     if settings.r_m is not None:
         try:
             r_m = float(settings.r_m)
         except (TypeError, ValueError):
             raise ValueError(f"r_m must be a finite number >= 1, got {settings.r_m!r}") from None
-    if not (math.isfinite(r_m) and r_m >= 1):
-        raise ValueError(f"r_m must be a finite number >= 1, got {r_m:g}")
+    lo, hi = PARAM_SPECS["r_m"].bounds[:2]
+    if not (math.isfinite(r_m) and lo <= r_m <= hi):  # the parameter's range (D23), as classify's
+        raise ValueError(f"r_m must be a finite number in [{lo:g}, {hi:g}] (the range of the parameter r_m), got {r_m:g}")
     rs = _finite_positive("ratio_similar", settings.ratio_similar)
     rd = _finite_positive("ratio_different", settings.ratio_different)
     if not 1.0 <= rs <= r_m:
         raise ValueError(
-            f"ratio_similar must lie in [1, r_m = {r_m:g}] for the similar-sized panels, got {rs:g}"
+            f"ratio_similar must lie in [1, r_m = {r_m:g}] for the similar-sized panels, got {_num(rs)}"
         )
     if not rd > r_m:
         raise ValueError(
-            f"ratio_different must exceed r_m = {r_m:g} for the different-sized panels, got {rd:g}"
+            f"ratio_different must exceed r_m = {r_m:g} for the different-sized panels, got {_num(rd)}"
+        )
+    m_max = float(settings.m_range[1])
+    if not rd * m_max <= MASS_LIMITS[1]:  # the targets of the top row must be collisions classify accepts
+        raise ValueError(
+            f"ratio_different must keep the target mass ratio x {m_max:g} g within {MASS_LIMITS[1]:g} g "
+            f"(the largest mass dustmap.classify accepts), i.e. <= {MASS_LIMITS[1] / m_max:g}, got {_num(rd)}"
         )
     pp = _finite_positive("phi_porous", settings.phi_porous)
     pc = _finite_positive("phi_compact", settings.phi_compact)
     if not pp < params.phi_c:
-        raise ValueError(f"phi_porous must be below phi_c = {params.phi_c:g} (porous), got {pp:g}")
+        raise ValueError(f"phi_porous must be below phi_c = {params.phi_c:g} (porous), got {_num(pp)}")
+    if not pp >= PHI_MIN:
+        raise ValueError(f"phi_porous must be >= {PHI_MIN:g} (the smallest filling factor dustmap.classify "
+                         f"accepts), got {_num(pp)}")
     if not params.phi_c <= pc <= 1.0:
-        raise ValueError(f"phi_compact must lie in [phi_c = {params.phi_c:g}, 1] (compact), got {pc:g}")
+        raise ValueError(f"phi_compact must lie in [phi_c = {params.phi_c:g}, 1] (compact), got {_num(pc)}")
     return float(r_m)
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..model.collision_types import TYPES, collision_type, type_description
+from ..model.params import load_params
 from .settings import MapSettings, validate_settings
 
 __all__ = ["TypeRegion", "TypeMap", "type_regions"]
@@ -78,17 +79,18 @@ def _regions(params, r_m: float, ratio: float) -> tuple[TypeRegion, ...]:
     return tuple(out)
 
 
-def type_regions(params, settings: MapSettings | None = None) -> TypeMap:
+def type_regions(params=None, settings: MapSettings | None = None) -> TypeMap:
     """The eight collision types over (phi_p, phi_t), as Fig. 10.
 
     Parameters
     ----------
-    params : Params
-        phi_c and r_m (``settings.r_m`` overrides r_m, as ``--rm``).
+    params : Params, optional
+        phi_c and r_m (``settings.r_m`` overrides r_m, as ``--rm``); default the Güttler et al. (2010) set.
     settings : MapSettings, optional
         The maps' mass ratios (one per panel) and filling factors; validated.
     """
     s = MapSettings() if settings is None else settings
+    params = load_params() if params is None else params
     r_m = validate_settings(s, params)
     return TypeMap(
         phi_c=float(params.phi_c),

@@ -64,14 +64,14 @@ def _panel(ax, tm: TypeMap, regions, text: bool) -> dict:
     return arts
 
 
-def draw_types(fig: Figure, params, settings: MapSettings | None = None, text: bool = True) -> dict:
+def draw_types(fig: Figure, params=None, settings: MapSettings | None = None, text: bool = True) -> dict:
     """Fig. 10 on ``fig`` (use :func:`types_figure`): the eight collision types over (phi_p, phi_t).
 
     Parameters
     ----------
     fig : Figure
-    params : Params
-        phi_c and r_m come from here (``settings.r_m`` overrides r_m, as ``--rm``).
+    params : Params, optional
+        phi_c and r_m come from here (``settings.r_m`` overrides r_m, as ``--rm``); default the Güttler et al. (2010) set.
     settings : MapSettings, optional
         The maps' mass ratios (each panel is evaluated at one) and filling
         factors (marked); validated against ``params``.

@@ -213,7 +213,8 @@ BAD_SETTINGS = [
     (dict(ratio_similar=11.0), "ratio_similar"),
     (dict(ratio_different=10.0), "ratio_different"),
     (dict(ratio_different=5.0), "ratio_different"),
-    (dict(r_m=1e7), "ratio_different"),
+    (dict(r_m=1e5, ratio_different=1e5), "ratio_different"),
+    (dict(r_m=1e7), "r_m"),  # beyond the parameter's range (D23), as classify refuses it
     (dict(r_m=0.5), "r_m"),
     (dict(phi_porous=0.4), "phi_porous"),
     (dict(phi_porous=0.0), "phi_porous"),

@@ -126,4 +126,4 @@ def test_type_regions_follow_phi_c_and_r_m():
     assert tm.r_m == 100.0 and tm.ratio_different == 1e3
     assert sorted(r.phi_p for r in tm.similar)[0] == (0.0, 0.6)
     with pytest.raises(ValueError, match="ratio_different"):
-        type_regions(P, MapSettings(r_m=1e7))
+        type_regions(P, MapSettings(r_m=1e5, ratio_different=1e5))
