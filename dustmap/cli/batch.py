@@ -14,7 +14,7 @@ import sys
 
 import click
 
-from .common import OneLineUsageError, fail, library_errors, silence_stdout, stderr_isatty
+from .common import OneLineUsageError, fail, library_errors, same_file, silence_stdout, stderr_isatty
 
 __all__ = ["collision_command", "batch_options", "check_batch_options", "run_batch"]
 
@@ -100,9 +100,10 @@ def _same_file(input_path: str, output: str | None) -> bool:
     """Is ``output`` the input file (also through a link, or as the file on stdin: ``--input - < f -o f``)?"""
     if output in (None, "-"):
         return False
+    if input_path != "-":
+        return same_file(input_path, output)
     try:
-        src = os.fstat(sys.stdin.fileno()) if input_path == "-" else os.stat(input_path)
-        out = os.stat(output)
+        src, out = os.fstat(sys.stdin.fileno()), os.stat(output)
     except (OSError, ValueError, AttributeError):  # no such file, or no stdin
         return False
     return stat.S_ISREG(src.st_mode) and (src.st_dev, src.st_ino) == (out.st_dev, out.st_ino)

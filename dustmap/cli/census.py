@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import click
 
-from .common import CONTEXT, Command, OneLineUsageError, console, effective_params, fail, library_errors, params_options
+from .common import CONTEXT, Command, OneLineUsageError, console, echo_wrote, effective_params, fail, library_errors, params_options
 
 __all__ = ["census_cmd", "census_document"]
 
@@ -55,7 +55,7 @@ def census_cmd(source, params_path, set_items, r_m, radius, mass_weighted, fmt, 
     doc = _census(source, radius, mass_weighted, params, r_m)
     if output is not None:
         _write(output, doc)
-        click.echo(f"wrote {output}")
+        echo_wrote(output)
     elif fmt == "json":
         import json
 

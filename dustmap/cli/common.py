@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import sys
 
 import click
@@ -225,6 +226,30 @@ def parse_values(values, allow_none: bool = False, batch_hint: bool = False):
 # ---------------------------------------------------------------------------
 # output
 # ---------------------------------------------------------------------------
+def same_file(a, b) -> bool:
+    """Do the paths ``a`` and ``b`` name one regular file: the same existing file (also through a
+    link or a hard link), or one path once the links are resolved (a file not created yet)?  Two
+    names of one device (``/dev/null``) are not: writing it twice is harmless."""
+    try:
+        sa, sb = os.stat(a), os.stat(b)
+    except (OSError, ValueError):
+        missing = not (os.path.lexists(os.path.realpath(a)) or os.path.lexists(os.path.realpath(b)))
+        return missing and os.path.realpath(a) == os.path.realpath(b)
+    return stat.S_ISREG(sa.st_mode) and (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
+
+
+def echo_wrote(*paths) -> None:
+    """``wrote PATH [and PATH]`` on stdout, unless an output is stdout itself (``-o out.pdf`` linked to
+    /dev/stdout): the line would end up inside the file."""
+    try:
+        out = os.fstat(sys.stdout.fileno())
+        if any((st.st_dev, st.st_ino) == (out.st_dev, out.st_ino) for st in map(os.stat, paths)):
+            return
+    except (OSError, ValueError, AttributeError):  # no real stdout (a test runner's), or a path gone
+        pass
+    click.echo("wrote " + " and ".join(map(str, paths)))
+
+
 def require_stdout() -> None:
     """A result that goes to stdout needs one: with stdout closed (``>&-``) it would be lost
     while the command reports success."""

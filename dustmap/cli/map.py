@@ -17,13 +17,17 @@ names only when both are complete.
 
 from __future__ import annotations
 
+import io
+import os
+import stat
 from contextlib import ExitStack
+from pathlib import Path
 from typing import NamedTuple
 
 import click
 
 from ..maps.settings import MAX_RESOLUTION, PANEL_ORDER, MapSettings
-from .common import CONTEXT, Command, OneLineUsageError, params_options, resolve_params
+from .common import CONTEXT, Command, OneLineUsageError, echo_wrote, params_options, resolve_params
 from .overlay import draw_overlay_on, load_overlay, overlay_options
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
@@ -47,20 +51,40 @@ def _default_output(panel: str | None, types: bool = False) -> str:
 
 def _check_output(path_text: str, formats: dict | None = None):
     """Check the output's suffix and folder before anything is computed; return (path, format)."""
-    from pathlib import Path
-
     formats = FORMATS if formats is None else formats
     out = Path(path_text)
     fmt = formats.get(out.suffix.lower())
     if fmt is None:
         got = repr(out.suffix) if out.suffix else "(no suffix)"
         raise click.ClickException(f"{out}: unsupported output format {got}; use {', '.join(formats)}")
-    if out.is_dir():
+    if path_text.endswith(("/", os.sep)) or out.is_dir():  # "x.png/" names a folder, as to the shell
         raise click.ClickException(f"{out}: cannot write output (is a directory)")
-    folder = out.parent
+    folder = Path(os.path.realpath(out)).parent if out.is_symlink() else out.parent  # a link's file is replaced
     if not folder.is_dir():
         raise click.ClickException(f"{out}: cannot write output (folder {folder} does not exist)")
     return out, fmt
+
+
+def _check_distinct(out, json_out, overlay_path) -> None:
+    """The figure, the --boundaries document and the --overlay input must be three files (also through links)."""
+    from .common import same_file
+
+    if json_out is not None and same_file(out, json_out):
+        raise click.ClickException(f"{json_out}: is the figure's output {out}; write the boundaries to another file")
+    for o in (out, json_out):
+        if overlay_path is not None and o is not None and same_file(overlay_path, o):
+            raise click.ClickException(f"{o}: is the --overlay input file; write to another file")
+
+
+def _output_error(exc: OSError, outputs) -> click.ClickException:
+    """A failed write as one line naming the output as given, not its link's target or its temporary file
+    (the output whose file or folder the error names; else the figure)."""
+    where = outputs[0]
+    if isinstance(exc.filename, str):
+        name = Path(os.path.realpath(exc.filename))
+        where = next((o for o in outputs if name in (Path(os.path.realpath(o)), Path(os.path.realpath(o)).parent)
+                      or name.parent == Path(os.path.realpath(o)).parent), where)
+    return click.ClickException(f"{where}: cannot write output ({exc.strerror or exc.__class__.__name__})")
 
 
 @click.command("map", cls=Command, short_help="Draw the regime maps of Fig. 11: one panel or all eight.", context_settings=CONTEXT)
@@ -151,6 +175,7 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
     experiments = None if no_experiments or types else _experiments()
     out, fmt = _check_output(output or _default_output(panel, types))
     json_out = _check_boundaries(boundaries_path)
+    _check_distinct(out, json_out, overlay_path)
     from ..io.atomic import AtomicOutput
 
     try:
@@ -161,11 +186,10 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
             if doc is not None:
                 _write_boundaries(doc.file, panel, params, settings)
     except OSError as exc:
-        where = getattr(exc, "filename", None) or out
-        raise click.ClickException(f"{where}: cannot write output ({exc.strerror or exc.__class__.__name__})") from None
+        raise _output_error(exc, [o for o in (out, json_out) if o is not None]) from None
     except MemoryError:
         raise click.ClickException(f"not enough memory for --resolution {held['resolution']}") from None
-    click.echo(f"wrote {out}" + (f" and {json_out}" if json_out is not None else ""))
+    echo_wrote(*(o for o in (out, json_out) if o is not None))
 
 
 def _check_options(panel, all_panels, resolution: int, dpi: float, drawing: Drawing = Drawing(),
@@ -280,4 +304,20 @@ def _draw_and_save(panel, params, settings, experiments, path: str, fmt: str, dp
         fig = plotting.composite_figure(dpi=dpi)
         arts = plotting.draw_all(fig, _maps(None, params, settings, drawing.raster), experiments, support=drawing.support)
         draw_overlay_on(fig, arts, drawing.overlay, PANEL_ORDER)
-    fig.savefig(path, format=fmt, dpi=dpi, metadata=plotting.save_metadata(fmt))
+    _save(fig, path, fmt, dpi, plotting.save_metadata(fmt))
+
+
+def _save(fig, path: str, fmt: str, dpi: float, metadata) -> None:
+    """``fig.savefig``; into memory first where ``path`` is no regular file (a FIFO, a link to /dev/stdout):
+    the PNG and PDF writers seek."""
+    try:
+        special = not stat.S_ISREG(os.stat(path).st_mode)
+    except FileNotFoundError:
+        special = False
+    if not special:
+        fig.savefig(path, format=fmt, dpi=dpi, metadata=metadata)
+        return
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=dpi, metadata=metadata)
+    with open(path, "wb") as fh:
+        fh.write(buf.getvalue())

@@ -130,6 +130,8 @@ class AtomicOutput:
             st = os.stat(self.target)
         except FileNotFoundError:
             st = None
+        if st is None and os.path.exists(self.output):  # a link to /dev/stdout on a pipe: realpath gives
+            st, self.target = os.stat(self.output), self.output  # "/proc/N/fd/pipe:[M]", no name; the link works
         if st is not None and not stat.S_ISREG(st.st_mode):  # /dev/stdout, a FIFO: write in place
             self.path = str(self.target)
             if self.open_file:
