@@ -50,14 +50,19 @@ def load_overlay(overlay_path, radius, mass_weighted, bins, params, r_m, setting
                 raise OneLineUsageError(f"{name} needs --overlay FILE")
         return None
     from ..io.collisions import open_collisions, radius_text, take_overlay
+    from ..maps.overlay import check_bins
 
+    try:
+        bins = None if bins is None else check_bins(bins)
+    except ValueError as exc:
+        raise click.ClickException(f"--overlay-bins: {exc}") from None
     try:
         inp = open_collisions(overlay_path, radius, mass_weighted, r_m=r_m, params=params)
         overlay = take_overlay(inp, params, settings, bins)
     except library_errors() as exc:
         raise fail(exc) from None
-    except ValueError as exc:  # --overlay-bins out of range
-        raise click.ClickException(f"--overlay-bins: {exc}") from None
+    except ValueError as exc:  # the weights' sum overflows
+        raise click.ClickException(f"{overlay_path}: {exc}") from None
     if not overlay.total > 0:
         raise click.ClickException(f"{overlay_path}: no collisions with a weight > 0")
     where = radius_text(inp)

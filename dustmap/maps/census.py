@@ -25,7 +25,7 @@ import numpy as np
 from ..model.collision_types import TYPES
 from ..model.outcomes import GROWTH, LABELS
 
-__all__ = ["Census"]
+__all__ = ["Census", "add_total"]
 
 _B1 = LABELS.index("B1")
 _RED, _YELLOW = GROWTH.index("red"), GROWTH.index("yellow")
@@ -42,6 +42,16 @@ def _branch_growth(w, code, growth, p_breakup, breakup_is_target, n_growth):
     sel = has & is_b1
     np.add.at(out, brk[sel], (p_breakup * w)[sel])
     return out
+
+
+def add_total(total: float, w: np.ndarray) -> float:
+    """``total + w.sum()``; a ValueError where it is not finite (finite weights whose sum exceeds 1.8e308).
+    The shares do not depend on the weights' scale, so scaled-down weights give the same result."""
+    new = total + float(np.sum(w)) if np.all(np.isfinite(w)) else np.inf
+    if not np.isfinite(new):
+        raise ValueError("the weights sum to more than the largest float (1.8e308); scale them down "
+                         "(the shares do not depend on the scale)")
+    return new
 
 
 class Census:
@@ -64,8 +74,9 @@ class Census:
         p = np.ravel(c.p_label)
         if w.shape != p.shape:
             raise ValueError(f"{w.size} weights for {p.size} collisions")
+        with np.errstate(over="ignore"):
+            self.total = add_total(self.total, w)
         self.collisions += int(w.size)
-        self.total += float(w.sum())
         self.types += np.bincount(ctype, weights=w, minlength=len(TYPES))
         w1 = w * p
         w2 = np.where(alt >= 0, w * (1.0 - p), 0.0)
@@ -93,15 +104,19 @@ class Census:
         """
         if not self.total > 0:
             raise ValueError("no collisions with a weight > 0")
-        f = 1.0 / self.total
+        t = self.total  # x / t, not x * (1 / t): 1 / t overflows for a subnormal total
+
+        def share(x) -> float:
+            return float(x / t)
+
         out = {
-            "types": {t: float(x * f) for t, x in zip(TYPES, self.types)},
-            "outcomes": {k: float(x * f) for k, x in zip(LABELS, self.outcomes)},
-            "growth": {g: float(x * f) for g, x in zip(GROWTH, self.growth)},
+            "types": {k: share(x) for k, x in zip(TYPES, self.types)},
+            "outcomes": {k: share(x) for k, x in zip(LABELS, self.outcomes)},
+            "growth": {g: share(x) for g, x in zip(GROWTH, self.growth)},
             "types_outcomes": {
-                t: {k: float(x * f) for k, x in zip(LABELS, row) if x > 0} for t, row in zip(TYPES, self.type_outcomes)
+                k: {o: share(x) for o, x in zip(LABELS, row) if x > 0} for k, row in zip(TYPES, self.type_outcomes)
             },
         }
         if self.channels is not None:
-            out["dustpy"] = {k: float(x * f) for k, x in zip(("stick", "frag", "bounce"), self.channels)}
+            out["dustpy"] = {k: share(x) for k, x in zip(("stick", "frag", "bounce"), self.channels)}
         return out

@@ -24,9 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.collision_types import TYPES
+from .census import add_total
 from .settings import MapSettings, check_panel, panel_is_different
 
-__all__ = ["DEFAULT_BINS", "PanelDensity", "Overlay", "background_note"]
+__all__ = ["DEFAULT_BINS", "PanelDensity", "Overlay", "background_note", "check_bins"]
 
 #: Histogram bins along each axis (about 0.2 dex per bin on the default axes).
 DEFAULT_BINS = 60
@@ -62,14 +63,19 @@ class PanelDensity:
         return (self.weight + self.off_axes) / self.total if self.total > 0 else 0.0
 
 
+def check_bins(bins) -> int:
+    """The number of bins per axis, an integer in [2, 1000] (ValueError otherwise)."""
+    if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or not 2 <= bins <= 1000:
+        raise ValueError(f"bins must be an integer in [2, 1000], got {bins!r}")
+    return int(bins)
+
+
 class Overlay:
     """Per-panel weighted histograms of classified collisions (add chunks, then read panels)."""
 
     def __init__(self, settings: MapSettings | None = None, bins: int = DEFAULT_BINS):
         s = MapSettings() if settings is None else settings
-        if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or not 2 <= bins <= 1000:
-            raise ValueError(f"bins must be an integer in [2, 1000], got {bins!r}")
-        self.settings, self.bins = s, int(bins)
+        self.settings, self.bins = s, check_bins(bins)
         self._lv = np.linspace(math.log10(s.v_range[0]), math.log10(s.v_range[1]), self.bins + 1)
         self._lm = np.linspace(math.log10(s.m_range[0]), math.log10(s.m_range[1]), self.bins + 1)
         nt = len(TYPES)
@@ -86,7 +92,8 @@ class Overlay:
             raise ValueError(f"{w.size} weights for {ctype.size} collisions")
         lm, lv = np.log10(np.ravel(c.mp)), np.log10(np.ravel(c.v))
         inside = (lm >= self._lm[0]) & (lm <= self._lm[-1]) & (lv >= self._lv[0]) & (lv <= self._lv[-1])
-        self.total += float(w.sum())
+        with np.errstate(over="ignore"):
+            self.total = add_total(self.total, w)
         self._count += np.bincount(ctype, minlength=len(TYPES))
         self._off += np.bincount(ctype[~inside], weights=w[~inside], minlength=len(TYPES))
         for code in np.unique(ctype[inside]):
@@ -100,7 +107,7 @@ class Overlay:
         k = TYPES.index(name)
         area = (self._lv[1] - self._lv[0]) * (self._lm[1] - self._lm[0])
         h = self._hist[k]
-        density = h / (self.total * area) if self.total > 0 else np.zeros_like(h)
+        density = h / self.total / area if self.total > 0 else np.zeros_like(h)  # total * area may underflow
         return PanelDensity(
             panel=name, v_edges=10.0**self._lv, m_edges=10.0**self._lm, density=density,
             weight=float(h.sum()), off_axes=float(self._off[k]), total=self.total, collisions=int(self._count[k]),
