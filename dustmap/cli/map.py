@@ -176,7 +176,7 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
     out, fmt = _check_output(output or _default_output(panel, types))
     json_out = _check_boundaries(boundaries_path)
     _check_distinct(out, json_out, overlay_path)
-    from ..io.atomic import AtomicOutput
+    from ..io.atomic import AtomicOutput, signals_deferred
 
     try:
         with ExitStack() as stack:  # both temporaries are created before anything is computed
@@ -185,6 +185,8 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
             _draw_and_save(panel, params, settings, experiments, target.path, fmt, dpi, drawing)
             if doc is not None:
                 _write_boundaries(doc.file, panel, params, settings)
+            with signals_deferred():  # both renames, or neither: a signal between them waits
+                stack.close()
     except OSError as exc:
         raise _output_error(exc, [o for o in (out, json_out) if o is not None]) from None
     except MemoryError:

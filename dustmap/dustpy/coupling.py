@@ -106,6 +106,20 @@ def prepare_pairs(m1, m2, phi1, phi2, params, r_m, prepared: bool = True):
     return Pairs(m1, m2, phi1, phi2, params=params, r_m=r_m)
 
 
+def _real(x, name: str) -> np.ndarray:
+    """``x`` as a float array; complex, strings and objects that are not numbers are a ValueError
+    (numpy would drop an imaginary part with only a warning)."""
+    a = np.asarray(x)
+    if a.dtype.kind not in "biuf":
+        try:
+            a = np.asarray(x, dtype=float) if a.dtype.kind == "O" else None
+        except (TypeError, ValueError):
+            a = None
+        if a is None:
+            raise ValueError(f"{name} must be an array of real numbers, got dtype {np.asarray(x).dtype}")
+    return np.asarray(a, dtype=float)
+
+
 def _check_choice(name, value, allowed):
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
@@ -205,7 +219,7 @@ class Coupling:
             ``domain="refuse"``.
         """
         t0 = time.perf_counter()
-        fill, v, act = self._inputs(fill, vrel, active)
+        fill, v, act = self._inputs(fill, vrel, active, first_cell)
         go = self._check_velocities(v, act, first_cell)
         self._check_domain(act)
         p_stick = np.where(act & (v == 0), 1.0, 0.0)
@@ -225,12 +239,16 @@ class Coupling:
         return self._mirror(p_stick), self._mirror(p_frag)
 
     # ------------------------------------------------------------------
-    def _inputs(self, fill, vrel, active):
+    def _inputs(self, fill, vrel, active, first_cell: int = 0):
         nm = self.m.size
-        fill = np.asarray(fill, dtype=float)
-        vrel = np.asarray(vrel, dtype=float)
+        fill, vrel = (_real(x, name) for x, name in ((fill, "fill"), (vrel, "vrel")))
         if fill.ndim != 2 or fill.shape[1] != nm:
             raise ValueError(f"fill must have shape (Nr, Nm) with Nm = {nm}, got {fill.shape}")
+        bad = ~((fill > 0) & (fill <= 1))  # NaN too
+        if bad.any():
+            r, k = np.unravel_index(int(np.flatnonzero(bad)[0]), fill.shape)
+            raise ValueError(f"filling factor {float(fill[r, k])!r} of mass bin {int(k)} in cell {int(r) + first_cell} "
+                             "must lie in (0, 1]")
         shape = (fill.shape[0], nm, nm)
         if vrel.shape != shape:
             raise ValueError(f"vrel must have shape (Nr, Nm, Nm) = {shape}, got {vrel.shape}")

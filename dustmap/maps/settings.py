@@ -179,8 +179,8 @@ def validate_settings(settings: MapSettings, params: Params) -> float:
     m_max = float(settings.m_range[1])
     if not rd * m_max <= MASS_LIMITS[1]:  # the targets of the top row must be collisions classify accepts
         raise ValueError(
-            f"ratio_different must keep the target mass ratio x {m_max:g} g within {MASS_LIMITS[1]:g} g "
-            f"(the largest mass dustmap.classify accepts), i.e. <= {MASS_LIMITS[1] / m_max:g}, got {_num(rd)}"
+            f"ratio_different times the largest projectile mass {m_max:g} g must stay within {MASS_LIMITS[1]:g} g "
+            f"(the largest target dustmap.classify accepts), i.e. at most {_num(MASS_LIMITS[1] / m_max)}, got {_num(rd)}"
         )
     pp = _finite_positive("phi_porous", settings.phi_porous)
     pc = _finite_positive("phi_compact", settings.phi_compact)
