@@ -177,6 +177,7 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
     json_out = _check_boundaries(boundaries_path)
     _check_distinct(out, json_out, overlay_path)
     from ..io.atomic import AtomicOutput, signals_deferred
+    from ..maps.exact.shapes import GeometryError
 
     try:
         with ExitStack() as stack:  # both temporaries are created before anything is computed
@@ -189,6 +190,8 @@ def map_command(panel, all_panels, types, output, params_path, set_items, r_m, n
                 stack.close()
     except OSError as exc:
         raise _output_error(exc, [o for o in (out, json_out) if o is not None]) from None
+    except GeometryError as exc:  # a setting the exact geometry cannot decompose: say so, and what still works
+        raise click.ClickException(f"the exact geometry failed: {exc} (--raster draws the pixel map)") from None
     except MemoryError:
         raise click.ClickException(f"not enough memory for --resolution {held['resolution']}") from None
     echo_wrote(*(o for o in (out, json_out) if o is not None))

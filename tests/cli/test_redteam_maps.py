@@ -324,3 +324,42 @@ def test_signal_while_mapping(tmp_path, monkeypatch, phase, sig, code):
     else:
         assert fig.read_bytes() == b"old figure" and not doc.exists(), what
     assert sorted(os.listdir(tmp_path)) == sorted(["c.csv", "fig.pdf"] + (["b.json"] if doc.exists() else [])), what
+
+
+# --------------------------------------------------------------------------
+# the exact geometry's own failures
+# --------------------------------------------------------------------------
+#: An Exp 18 polygon with an almost horizontal edge (its masses 3.5e-5 dex apart, |dx/dy| ~ 45000),
+#: from a fuzz of the parameter ranges: the crossing of that edge with v_frag missed v_frag by
+#: |dx/dy| x one rounding of y, more than SNAP, was found again every round, and pC raised
+#: "the breakpoints did not converge" (a traceback from dustmap map).
+STEEP = {"exp18_polygon_v": (2.9695526382433632, 2.7960889288684023, 110.20786634824526),
+         "exp18_polygon_m": (6.161647675485192e-10, 1.0531711478043073e-06, 6.162141904169493e-10)}
+
+
+def test_an_almost_horizontal_exp18_edge():
+    sys.path.insert(0, str(REPO / "tests" / "maps"))
+    try:
+        from test_exact_raster import _check_raster
+    finally:
+        sys.path.pop(0)
+    p = P.replace(**STEEP)
+    for s in (MapSettings(), MapSettings(m_range=(10**-9.3, 10**-9.1), v_range=(0.1, 1e3))):
+        g = exact_panel("pC", p, s)
+        check_geometry({"pC": g})
+        assert _check_raster(g, p, s, 300)[1] == 0  # every pixel in its own region's polygon
+
+
+def test_geometry_error_is_one_line(tmp_path, monkeypatch):
+    from dustmap.maps.exact import breakpoints
+
+    monkeypatch.setattr(breakpoints, "_MAX_ROUNDS", 0)  # any decomposition that does not converge
+    out, doc = tmp_path / "g.png", tmp_path / "g.json"
+    one_line_error(run("--panel", "pC", "-o", out, "--boundaries", doc, *FAST),
+                   "the exact geometry failed: pC: the breakpoints did not converge (--raster draws the pixel map)")
+    assert os.listdir(tmp_path) == []
+    set_v = "exp18_polygon_v=[" + ", ".join(map(repr, STEEP["exp18_polygon_v"])) + "]"
+    set_m = "exp18_polygon_m=[" + ", ".join(map(repr, STEEP["exp18_polygon_m"])) + "]"
+    monkeypatch.undo()
+    r = run("--panel", "pC", "--set", set_v, "--set", set_m, "-o", out, *FAST)
+    assert r.exit_code == 0 and out.exists(), r.output

@@ -178,6 +178,25 @@ def _not_straight(cv: CandidateCurves, bps, a, b, Xm, act, sampled: set) -> list
     return out
 
 
+def _pin_crossings(cv: CandidateCurves, X, srcs) -> None:
+    """Put both curves of every crossing found on a line at one point there: the crossing is exact by
+    construction.  A steep curve (an almost horizontal Exp 18 edge, |dx/dy| ~ 1e5) misses its partner
+    by |dx/dy| x one rounding of y, more than SNAP, and the crossing was found again every round.  The
+    point is the more exact curve's (an axis edge, then a constant, then a polygon edge: ``cv.prio``),
+    the mean of two of one kind."""
+    index = {name: c for c, name in enumerate(cv.names)}
+    for line, names in enumerate(srcs):
+        for name in names:
+            if not name.startswith("crossing "):
+                continue
+            ci, cj = (index[n] for n in name[len("crossing "):].split(" x "))
+            xi, xj = X[ci, line], X[cj, line]
+            if not (np.isfinite(xi) and np.isfinite(xj)):
+                continue
+            pi, pj = cv.prio[ci], cv.prio[cj]
+            X[ci, line] = X[cj, line] = xi if pi < pj else xj if pj < pi else 0.5 * (xi + xj)
+
+
 def find_breakpoints(cv: CandidateCurves) -> Breakpoints:
     """Iterate crossings and straightness until every slab is crossing-free and straight.
 
@@ -192,6 +211,7 @@ def find_breakpoints(cv: CandidateCurves) -> Breakpoints:
         mids = 0.5 * (bps[:-1] + bps[1:])
         XX = cv.evaluate(np.concatenate([bps, mids]))
         X, Xm = XX[:, : bps.size], XX[:, bps.size :]
+        _pin_crossings(cv, X, srcs)
         a, b = X[:, :-1], X[:, 1:]
         act = np.isfinite(a) & np.isfinite(b) & np.isfinite(Xm)
         new = _not_straight(cv, bps, a, b, Xm, act, sampled) + _crossings(cv, bps, a, b, act)
