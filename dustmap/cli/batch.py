@@ -8,13 +8,11 @@ absent (:class:`dustmap.io.atomic.AtomicOutput`), on errors and interrupts alike
 
 from __future__ import annotations
 
-import os
-import stat
 import sys
 
 import click
 
-from .common import OneLineUsageError, fail, library_errors, same_file, silence_stdout, stderr_isatty
+from .common import OneLineUsageError, fail, library_errors, output_is_input, silence_stdout, stderr_isatty
 
 __all__ = ["collision_command", "batch_options", "check_batch_options", "run_batch"]
 
@@ -96,19 +94,6 @@ def check_batch_options(input_path, output, chunk_size, no_echo, with_support=Fa
                 raise OneLineUsageError(f"{name} needs --input FILE (a batch)")
 
 
-def _same_file(input_path: str, output: str | None) -> bool:
-    """Is ``output`` the input file (also through a link, or as the file on stdin: ``--input - < f -o f``)?"""
-    if output in (None, "-"):
-        return False
-    if input_path != "-":
-        return same_file(input_path, output)
-    try:
-        src, out = os.fstat(sys.stdin.fileno()), os.stat(output)
-    except (OSError, ValueError, AttributeError):  # no such file, or no stdin
-        return False
-    return stat.S_ISREG(src.st_mode) and (src.st_dev, src.st_ino) == (out.st_dev, out.st_ino)
-
-
 class _Progress:
     """A rich progress bar on stderr, started only once a run needs a second chunk."""
 
@@ -149,7 +134,7 @@ def run_batch(kind: str, input_path, output, fmt, jsonl, chunk_size, quiet, no_e
     from ..model.classify import classify
     from ..model.outcome import outcome
 
-    if _same_file(input_path, output):
+    if output_is_input(input_path, output):
         what = "the file on stdin" if input_path == "-" else "the input file"
         raise click.ClickException(f"{output}: is {what}; write the result to another file")
     try:

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import click
 
-from .common import CONTEXT, Command, OneLineUsageError, console, echo_wrote, effective_params, fail, library_errors, params_options
+from .common import (CONTEXT, Command, OneLineUsageError, console, echo_wrote, effective_params, fail, library_errors,
+                     output_is_input, params_options)
 
 __all__ = ["census_cmd", "census_document"]
 
@@ -50,6 +51,8 @@ def census_cmd(source, params_path, set_items, r_m, radius, mass_weighted, fmt, 
             raise OneLineUsageError("-o writes the JSON document; --format table is for the terminal")
         if not output.lower().endswith(".json"):
             raise click.ClickException(f"{output}: the census is written as JSON; use a .json output name")
+        if output_is_input(source, output):
+            raise click.ClickException(f"{output}: is the input file; write the census to another file")
         fmt = "json"
     params = effective_params(params_path, set_items, r_m)
     doc = _census(source, radius, mass_weighted, params, r_m)

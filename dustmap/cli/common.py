@@ -238,6 +238,19 @@ def same_file(a, b) -> bool:
     return stat.S_ISREG(sa.st_mode) and (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
 
 
+def output_is_input(input_path: str, output: str | None) -> bool:
+    """Is ``output`` the input file (also through a link, or as the file on stdin: ``--input - < f -o f``)?"""
+    if output in (None, "-"):
+        return False
+    if input_path != "-":
+        return same_file(input_path, output)
+    try:
+        src, out = os.fstat(sys.stdin.fileno()), os.stat(output)
+    except (OSError, ValueError, AttributeError):  # no such file, or no stdin
+        return False
+    return stat.S_ISREG(src.st_mode) and (src.st_dev, src.st_ino) == (out.st_dev, out.st_ino)
+
+
 def echo_wrote(*paths) -> None:
     """``wrote PATH [and PATH]`` on stdout, unless an output is stdout itself (``-o out.pdf`` linked to
     /dev/stdout): the line would end up inside the file."""

@@ -67,12 +67,12 @@ def _check_output(path_text: str, formats: dict | None = None):
 
 def _check_distinct(out, json_out, overlay_path) -> None:
     """The figure, the --boundaries document and the --overlay input must be three files (also through links)."""
-    from .common import same_file
+    from .common import output_is_input, same_file
 
     if json_out is not None and same_file(out, json_out):
         raise click.ClickException(f"{json_out}: is the figure's output {out}; write the boundaries to another file")
     for o in (out, json_out):
-        if overlay_path is not None and o is not None and same_file(overlay_path, o):
+        if overlay_path is not None and o is not None and output_is_input(overlay_path, str(o)):
             raise click.ClickException(f"{o}: is the --overlay input file; write to another file")
 
 

@@ -257,3 +257,12 @@ def test_arrays_that_are_not_real_numbers(fill):
         dd.probabilities(M, fill, np.full((3, 6, 6), 10.0))
     with pytest.raises(ValueError, match="vrel must be an array of real numbers"):
         dd.probabilities(M, np.full((3, 6), 0.3), np.full((3, 6, 6), 10.0) + 1j)
+
+
+def test_census_output_linked_to_its_input(tmp_path):
+    src = tmp_path / "c.csv"
+    src.write_text("m1,m2,v,phi1,phi2\n" + ROWS.format(w="").replace(",\n", "\n"))
+    before = src.read_text()
+    (tmp_path / "out.json").symlink_to("c.csv")
+    one_line_error(census(src, "-o", tmp_path / "out.json"), "out.json: is the input file")  # was: overwritten
+    assert src.read_text() == before
