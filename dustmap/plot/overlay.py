@@ -32,6 +32,9 @@ DYNAMIC_RANGE = 1e6
 #: The colour bar: inset of the panel's axes (axes fractions), vertical, in the lower right corner
 #: (high velocities of small masses, where a disk's collisions are rare).
 _CBAR_RECT = (0.905, 0.05, 0.028, 0.42)
+#: Below this panel maximum the density is drawn relative to it (matplotlib's colour bar treats a range
+#: of values below ~1e-287 as singular).
+_TINY = 1e-250
 #: Height [inches] added on top of a figure for the held-fixed note.
 NOTE_HEIGHT = 0.42
 
@@ -42,11 +45,19 @@ def draw_overlay(ax, density: PanelDensity, *, cax=None, dynamic_range: float = 
 
     ``cax``: the Axes of the colour bar (default: an inset at the right edge of ``ax``).
     """
-    d = np.asarray(density.density)
+    d = np.asarray(density.density, dtype=float)
+    if not (np.all(np.isfinite(d)) and np.all(d >= 0)):
+        raise ValueError(f"{density.panel}: the density must be finite and >= 0")
+    if not (np.isfinite(dynamic_range) and dynamic_range >= 1):
+        raise ValueError(f"dynamic_range must be a finite number >= 1, got {dynamic_range!r}")
     out = {"mesh": None, "colorbar": None, "cax": None}
     if not (d > 0).any():
         return out
     vmax = float(d.max())
+    if vmax < _TINY:  # a panel of a tiny share of the weight: matplotlib's colour bar takes a range that
+        d = d / vmax  # small for a singular one (-0.1 .. 0.1, "Invalid vmin or vmax"); draw it relative
+        label = f"{label} / {vmax:.3g}"
+        vmax = 1.0
     norm = LogNorm(vmin=vmax / dynamic_range, vmax=vmax, clip=True)
     masked = np.ma.masked_where(d <= 0, d)
     mesh = ax.pcolormesh(density.v_edges, density.m_edges, masked, cmap=OVERLAY_CMAP, norm=norm,

@@ -363,3 +363,34 @@ def test_geometry_error_is_one_line(tmp_path, monkeypatch):
     monkeypatch.undo()
     r = run("--panel", "pC", "--set", set_v, "--set", set_m, "-o", out, *FAST)
     assert r.exit_code == 0 and out.exists(), r.output
+
+
+# --------------------------------------------------------------------------
+# the overlay's colour scale
+# --------------------------------------------------------------------------
+def test_a_panel_with_a_tiny_share_of_the_weight(tmp_path):
+    # pC holds 1e-300 of the weight: its densities ~3e-299 per dex^2 made matplotlib's colour bar take the
+    # range as singular ("Invalid vmin or vmax", a traceback); it is drawn relative to its maximum
+    src = tmp_path / "mix.csv"
+    src.write_text("m1,m2,v,phi1,phi2,weight\n1e-3,1e-3,10,0.15,0.15,1\n1e-3,1,200,0.15,0.64,1e-300\n")
+    out = tmp_path / "m.png"
+    r = run("--all", "--overlay", src, "-o", out, *FAST)
+    assert r.exit_code == 0 and out.read_bytes().startswith(MAGIC[".png"]), r.output
+
+
+def test_draw_overlay_refuses_what_it_cannot_draw():
+    from matplotlib.figure import Figure
+
+    from dustmap.maps.overlay import PanelDensity
+    from dustmap.plot.overlay import draw_overlay
+
+    def density(values):
+        return PanelDensity("pp", np.logspace(-4, 4, 3), np.logspace(-12, 2, 3), np.array(values, dtype=float), 1.0, 0.0, 1.0, 1)
+
+    for bad in ([[1.0, np.inf], [0.0, 0.0]], [[1.0, np.nan], [0.0, 0.0]], [[1.0, -1.0], [0.0, 0.0]]):
+        with pytest.raises(ValueError, match="the density must be finite and >= 0"):  # was: "Invalid vmin or vmax"
+            draw_overlay(Figure().add_subplot(), density(bad))
+    with pytest.raises(ValueError, match="dynamic_range must be a finite number >= 1"):  # was: ZeroDivisionError
+        draw_overlay(Figure().add_subplot(), density([[1.0, 2.0], [0.0, 0.0]]), dynamic_range=0)
+    art = draw_overlay(Figure().add_subplot(), density([[5e-324, 0.0], [0.0, 0.0]]))
+    assert art["mesh"] is not None and "/ 4.94e-324" in art["colorbar"].ax.get_ylabel()
