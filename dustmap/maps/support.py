@@ -136,6 +136,21 @@ def _panel_support(panel: str, x: np.ndarray, y: np.ndarray, experiments) -> tup
     return which, best
 
 
+def _type_codes(ctype) -> np.ndarray:
+    """Type names or integer codes as codes 0 .. 7; anything else is a ValueError (a code -1 would
+    silently have been cC, TYPES[-1]; 1.5 would have been pc)."""
+    a = np.asarray(ctype)
+    if a.dtype.kind in "US":
+        bad = sorted(t for t in set(a.ravel().tolist()) if t not in TYPES)  # (no np.unique: a lazy import)
+        if bad:
+            raise ValueError(f"support: unknown collision type {bad[0]!r} (allowed: {' '.join(TYPES)})")
+        return np.vectorize(TYPES.index, otypes=[np.int64])(a) if a.size else np.zeros(a.shape, dtype=np.int64)
+    if a.dtype.kind not in "iu" or (a.size and not (a.min() >= 0 and a.max() < len(TYPES))):
+        raise ValueError(f"support: collision types must be names or integer codes 0 .. {len(TYPES) - 1} "
+                         f"(Classification.ctype), got {a.dtype} {a.ravel()[:3].tolist()}")
+    return a.astype(np.int64)
+
+
 def support(ctype, mp, v, experiments: Sequence | None = None) -> Support:
     """Distance (dex) of collisions to the nearest experiment box of their panel, and its number.
 
@@ -157,8 +172,7 @@ def support(ctype, mp, v, experiments: Sequence | None = None) -> Support:
         ``experiment`` (0: the panel has no box) and ``distance_dex`` (0
         inside a box, +inf without a box), see the module docstring.
     """
-    codes = np.vectorize(TYPES.index, otypes=[np.int64])(ctype) if np.asarray(ctype).dtype.kind in "US" else ctype
-    codes, mp, v = np.broadcast_arrays(np.asarray(codes, dtype=np.int64), np.asarray(mp, dtype=float), np.asarray(v, dtype=float))
+    codes, mp, v = np.broadcast_arrays(_type_codes(ctype), np.asarray(mp, dtype=float), np.asarray(v, dtype=float))
     if np.any(mp <= 0) or np.any(v <= 0) or not (np.all(np.isfinite(mp)) and np.all(np.isfinite(v))):
         raise ValueError("support: masses and velocities must be finite and > 0")
     x, y, c = np.log10(v).ravel(), np.log10(mp).ravel(), codes.ravel()

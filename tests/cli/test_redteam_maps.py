@@ -394,3 +394,23 @@ def test_draw_overlay_refuses_what_it_cannot_draw():
         draw_overlay(Figure().add_subplot(), density([[1.0, 2.0], [0.0, 0.0]]), dynamic_range=0)
     art = draw_overlay(Figure().add_subplot(), density([[5e-324, 0.0], [0.0, 0.0]]))
     assert art["mesh"] is not None and "/ 4.94e-324" in art["colorbar"].ax.get_ylabel()
+
+
+# --------------------------------------------------------------------------
+# support() on hostile types
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("ctype,words", [
+    (-1, "integer codes 0 .. 7"),  # was: TYPES[-1], cC's support, silently
+    (9, "integer codes 0 .. 7"),  # was: IndexError
+    (1.5, "integer codes 0 .. 7"),  # was: pc's, silently
+    (True, "integer codes 0 .. 7"),
+    ("xx", "unknown collision type 'xx' (allowed: pp pc cp cc pP pC cP cC)"),  # was: 'tuple.index(x): x not in tuple'
+])
+def test_support_of_types_that_are_not_types(ctype, words):
+    from dustmap.maps.support import support
+
+    with pytest.raises(ValueError) as info:
+        support(ctype, 1e-3, 10.0)
+    assert words in str(info.value)
+    assert support(np.array([7], dtype=np.int8), 1e-3, 10.0).experiment.shape == (1,)
+    assert support(np.array([], dtype=str), np.array([]), np.array([])).experiment.shape == (0,)
