@@ -109,10 +109,9 @@ class MapSettings:
 
 
 def _finite_positive(name: str, value) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} must be a number, got {value!r}")  # not "1_0", which float() reads as 10
+    x = float(value)
     if not math.isfinite(x) or x <= 0:
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
     return x
@@ -139,6 +138,10 @@ def validate_settings(settings: MapSettings, params: Params) -> float:
     ValueError
         With a one-line message naming the setting.
     """
+    if not isinstance(params, Params):
+        raise TypeError(f"params must be a Params (dustmap.load_params(...)), got {params!r}")
+    if not isinstance(settings, MapSettings):
+        raise TypeError(f"settings must be a MapSettings, got {settings!r}")
     res = settings.resolution
     if isinstance(res, bool) or not isinstance(res, (int, np.integer)) or not 2 <= res <= MAX_RESOLUTION:
         raise ValueError(f"resolution must be an integer in [2, {MAX_RESOLUTION}], got {res!r}")

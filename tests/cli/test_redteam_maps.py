@@ -414,3 +414,15 @@ def test_support_of_types_that_are_not_types(ctype, words):
     assert words in str(info.value)
     assert support(np.array([7], dtype=np.int8), 1e-3, 10.0).experiment.shape == (1,)
     assert support(np.array([], dtype=str), np.array([]), np.array([])).experiment.shape == (0,)
+
+
+@pytest.mark.parametrize("params,settings,exc,words", [
+    ("guettler2010", MapSettings(), TypeError, "params must be a Params"),  # was: AttributeError 'str' ... 'r_m'
+    (P, {"phi_porous": 0.2}, TypeError, "settings must be a MapSettings"),  # was: AttributeError
+    (P, MapSettings(ratio_similar="1_0"), ValueError, "ratio_similar must be a number, got '1_0'"),  # was: 10
+    (P, MapSettings(phi_porous=True), ValueError, "phi_porous must be a number"),
+])
+def test_maps_of_arguments_that_are_not_settings(params, settings, exc, words):
+    for f in (exact_panel, lambda name, p, s: compute_panel(name, p, s)):
+        with pytest.raises(exc, match=words):
+            f("pp", params, settings)
