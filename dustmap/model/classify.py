@@ -6,6 +6,7 @@ thresholds of each collision's own panel), never the products.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -92,12 +93,19 @@ def _raise_bad(name, a, is_phi):
     )
 
 
+def _is_masked(x) -> bool:
+    """Whether ``x`` is a masked array with masked values (without importing numpy.ma, ~10 ms:
+    no masked array exists unless numpy.ma was imported)."""
+    ma = sys.modules.get("numpy.ma")
+    return ma is not None and isinstance(x, ma.MaskedArray) and bool(ma.is_masked(x))
+
+
 def _numeric(name: str, x) -> np.ndarray:
     """``x`` as float64, if it holds real numbers (ints or floats); booleans, complex numbers,
     dates, strings and objects are refused (a silent conversion would be wrong but plausible)."""
     if isinstance(x, (bool, np.bool_)):
         raise InputError(f"{name} must be a number, got a boolean")
-    if np.ma.is_masked(x):  # np.asarray would drop the mask and compute the hidden values
+    if _is_masked(x):  # np.asarray would drop the mask and compute the hidden values
         raise InputError(f"{name} has masked values; fill or remove them first")
     try:
         a = np.asarray(x)

@@ -30,11 +30,9 @@ of loading a stale kernel: ``$DUSTMAP_CACHE_DIR``, else
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -113,10 +111,14 @@ def cache_dir() -> Path:
 
 def _module_file(source: str, tag: str) -> Path:
     """Write ``source`` (once) as a content-addressed module file; a temporary folder if the cache is read-only."""
+    import hashlib  # here, not at import: ~5 ms of every start-up
+
     name = "dustmap_kernel_" + hashlib.sha256((tag + "\n" + source).encode()).hexdigest()[:20] + ".py"
     for folder in (cache_dir() / "kernels", None):
         try:
             if folder is None:
+                import tempfile
+
                 folder = Path(tempfile.mkdtemp(prefix="dustmap-kernel-"))
             path = folder / name
             if not path.is_file() or path.read_text() != source:
