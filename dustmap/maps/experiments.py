@@ -42,12 +42,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from ..io.yamlfile import as_number, read_yaml_file, short
 from ..model.outcomes import LABELS as OUTCOMES
+from ..model.params import configs_dir
 from .settings import PANEL_ORDER as PANELS
 
 __all__ = [
@@ -299,10 +299,7 @@ def default_experiments_path() -> Path:
         editable install (same scheme as
         :func:`dustmap.model.params.default_params_path`).
     """
-    packaged = resources.files("dustmap") / "configs" / "experiments.yaml"
-    if packaged.is_file():
-        return Path(str(packaged))
-    return Path(__file__).resolve().parents[2] / "configs" / "experiments.yaml"
+    return configs_dir() / "experiments.yaml"
 
 
 def load_experiments(path: str | Path | None = None) -> list[Experiment]:

@@ -27,7 +27,6 @@ import functools
 import math
 import re
 from dataclasses import field, make_dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -270,12 +269,16 @@ def _check_units(raw: Mapping[str, Any], where: str) -> None:
 # --------------------------------------------------------------------------
 # files and named sets
 # --------------------------------------------------------------------------
-def _configs_dir() -> Path:
-    """The folder of the shipped sets: ``dustmap/configs`` in a wheel, else the checkout's ``configs/``."""
-    packaged = resources.files("dustmap") / "configs"
-    if packaged.is_dir():
-        return Path(str(packaged))
-    return Path(__file__).resolve().parents[2] / "configs"
+def configs_dir() -> Path:
+    """The folder of the shipped YAML files: ``dustmap/configs`` in a wheel, else the checkout's ``configs/``.
+
+    Found beside this file rather than through ``importlib.resources`` (which costs
+    ~13 ms of every start-up: it imports tempfile, shutil and urllib); a wheel is
+    installed as plain files, so the two agree.
+    """
+    package = Path(__file__).resolve().parents[1]
+    packaged = package / "configs"
+    return packaged if packaged.is_dir() else package.parent / "configs"
 
 
 def params_path(name: str) -> Path:
@@ -287,7 +290,7 @@ def params_path(name: str) -> Path:
         If no set of that name is shipped.
     """
     if _SET_NAME.match(name) and name in available_params():
-        return _configs_dir() / f"{name}.yaml"
+        return configs_dir() / f"{name}.yaml"
     raise ParameterError(f"unknown parameter set '{name}' (shipped: {', '.join(available_params())})")
 
 
@@ -300,7 +303,7 @@ def default_params_path() -> Path:
 def available_params() -> tuple[str, ...]:
     """Names of the shipped parameter sets (files ``configs/*.yaml`` with ``schema: dustmap-params/1``)."""
     out = []
-    for path in sorted(_configs_dir().glob("*.yaml")):
+    for path in sorted(configs_dir().glob("*.yaml")):
         head = path.read_text(encoding="utf-8")[:4096]
         if re.search(rf"^schema:\s*{re.escape(SCHEMA)}\s*$", head, re.M):
             out.append(path.stem)
