@@ -175,14 +175,10 @@ TARGETS = {
 
 
 def _targets(res: dict, quick: bool) -> dict:
-    out = {}
-    for key, (target, kind, unit, desc, value) in TARGETS.items():
-        v = value(res)
-        if v is None:  # not measured here (the kernel without numba)
-            continue
-        out[key] = {"description": desc, "unit": unit, **common.verdict(float(v), target, kind)}
-        if quick:
-            out[key]["note"] = "quick mode: smaller sizes, not comparable with the targets"
+    out = _targets_partial(res)
+    if quick:
+        for v in out.values():
+            v["note"] = "quick mode: smaller sizes, not comparable with the targets"
     return out
 
 
@@ -205,13 +201,46 @@ def _write(res: dict, json_path: Path, md_path: Path, png_path: Path) -> None:
     md_path.write_text(render_markdown(res))
 
 
+def _only(keys: list[str], quick: bool) -> int:
+    """Run a few steps (with the ones they read first: batch_formats needs nothing, kernel reads pairs) and print their results."""
+    steps = dict(STEPS)
+    unknown = [k for k in keys if k not in steps]
+    if unknown:
+        common.log(f"unknown step {unknown[0]!r}; steps: {', '.join(steps)}")
+        return 2
+    cfg = QUICK if quick else FULL
+    p = dustmap.load_params()
+    ctx = Context(cfg, p, common.make_sample(cfg["n_classify"], r_m=p.r_m, phi_c=p.phi_c), quick, common.log)
+    for key in keys:
+        ctx.results[key] = steps[key](ctx)
+    for key, v in _targets(ctx.results, quick).items():
+        common.log(f"  {v['verdict']:4s} {key}: {fmt(v['value'], v['unit'])} (target {'>=' if v['kind'] == 'min' else '<'} {fmt(v['target'], v['unit'])}; {v['margin']})")
+    return 0
+
+
+def _targets_partial(res: dict) -> dict:
+    """The targets whose values the steps run give (the others, e.g. the kernel's without numba, are skipped)."""
+    out = {}
+    for key, (target, kind, unit, desc, value) in TARGETS.items():
+        try:
+            v = value(res)
+        except (KeyError, TypeError):
+            continue
+        if v is not None:
+            out[key] = {"description": desc, "unit": unit, **common.verdict(float(v), target, kind)}
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="smoke mode: small sizes, a few seconds")
     ap.add_argument("--out", type=Path, default=None, help="write results.json, performance.md and speed_accuracy.png into this folder")
     ap.add_argument("--no-accuracy", action="store_true", help="skip the speed-accuracy study (and the chart)")
     ap.add_argument("--replot", action="store_true", help="only redraw the chart and rewrite performance.md from an existing results.json")
+    ap.add_argument("--only", default=None, metavar="STEP[,STEP]", help="run only these steps (keys of STEPS, e.g. single,pairs) and print them; writes nothing")
     args = ap.parse_args(argv)
+    if args.only is not None:
+        return _only(args.only.split(","), args.quick)
     json_path, md_path, png_path = _paths(args.out)
     if args.replot:
         _write(json.loads(json_path.read_text()), json_path, md_path, png_path)
