@@ -45,6 +45,7 @@ from .frame import PanelFrame
 from .geometry import PanelGeometry
 from .panel import exact_all, exact_panel
 from .raster import rasterize
+from . import shapes
 from .shapes import Boundary, CurveInfo, FramePiece, GeometryError, Polygon, ProbabilityRule, RegionGeometry, RegionKey
 
 __all__ = [
@@ -60,12 +61,5 @@ __all__ = [
     "boundaries_document",
     "polylabel",
     "rasterize",
-    "GeometryError",
-    "RegionKey",
-    "ProbabilityRule",
-    "Polygon",
-    "RegionGeometry",
-    "Boundary",
-    "FramePiece",
-    "CurveInfo",
+    *shapes.__all__,
 ]
