@@ -395,13 +395,14 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     InputError
         For non-positive, non-finite or out-of-range input.
     """
-    p = _default_params(params)
+    p = params if type(params) is Params else _default_params(params)
     if r_m is not None:
         check_r_m(r_m)
+    if type(m1) is float and type(m2) is float and type(v) is float and type(phi1) is float and type(phi2) is float:
+        return (_SCALAR or scalar_path()).classify_floats(m1, m2, v, phi1, phi2, p, r_m)[0]  # as below, sooner
     one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
-        sc = _SCALAR or scalar_path()
-        return sc.classification_of(sc.classify_floats(*one, p, r_m), one[2], p)
+        return (_SCALAR or scalar_path()).classify_floats(*one, p, r_m)[0]
     arrs = input_arrays(m1, m2, v, phi1, phi2)
     kernel = _KERNEL or kernel_dispatch()
     if kernel.wanted(arrs[0].size):  # the optional compiled kernel (dustmap[fast]; docs/model.md Sect. 8)

@@ -27,7 +27,7 @@ from .classify import CHUNK, MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, _classify_ch
 from .kernel_forms import CONSTANTS
 from .kernel_source import BLOCK, NEEDS_NUMPY, NEEDS_VALUES, PROB_NAMES, VALUE_TYPES
 from .panels import PanelInputs, label_growth
-from .polygon import exp18_vertices
+from .polygon import exp18_edges
 
 __all__ = ["run", "resolve", "constants", "PART"]
 
@@ -108,10 +108,7 @@ _V_OUT = ("label", "alt", "growth", "alt_growth", "prob")
 
 def polygon_edges(p) -> np.ndarray:
     """The non-horizontal Exp 18 polygon edges as rows x1, y1, y2, x2 - x1, y2 - y1 (as polygon.py computes them)."""
-    xs, ys = exp18_vertices(p)
-    n = len(xs)
-    e = [(xs[i], ys[i], ys[(i + 1) % n], xs[(i + 1) % n] - xs[i], ys[(i + 1) % n] - ys[i]) for i in range(n) if ys[i] != ys[(i + 1) % n]]
-    return np.ascontiguousarray(np.array(e, dtype=float).reshape(-1, 5).T)
+    return np.ascontiguousarray(np.array(exp18_edges(p), dtype=float).reshape(-1, 5).T)
 
 
 def _probabilities(out: dict, p, at, cols) -> list[np.ndarray]:

@@ -88,13 +88,12 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
     that the temporaries stay in cache.  Products have the input's shape
     (``mass`` and ``phi`` with a trailing axis of length 3).
     """
-    p = _default_params(params)
+    p = params if type(params) is Params else _default_params(params)
     one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path
         if r_m is not None:
             check_r_m(r_m)
-        sc = _cl._SCALAR or scalar_path()
-        return sc.outcome_of(sc.classify_floats(*one, p, r_m), one[2], p, Outcome)
+        return (_cl._SCALAR or scalar_path()).outcome_floats(*one, p, r_m, Outcome)
     return outcome_of(classify(m1, m2, v, phi1, phi2, p, r_m), p)
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "compile_first_rule",
     "label_growth",
     "growth_code",
+    "growth_by_type",
 ]
 
 _L = LABEL_CODES
@@ -354,6 +355,18 @@ def growth_code(label: int, ctype: int, c) -> int:
     if exc is not None and exc[0].scalar(c):
         return exc[1]
     return _GROWTH_OF[label]
+
+
+def growth_by_type() -> tuple[tuple[int | None, ...], ...]:
+    """Per collision type code, the growth code of each label code, as :func:`growth_code` gives it.
+
+    ``table[ctype][label]``; the last entry of each row (index -1) is -1 for "no label".  An
+    entry is None where a :data:`GROWTH_EXCEPTIONS` condition may apply: call :func:`growth_code`.
+    """
+    return tuple(
+        tuple(None if (t, lab) in _EXCEPTION_OF else g for lab, g in enumerate(_GROWTH_OF)) + (-1,)
+        for t in range(len(TYPES))
+    )
 
 
 def label_growth(label, ctype, v, p):

@@ -16,7 +16,7 @@ import numpy as np
 from . import xmath as xm
 from .params import Params
 
-__all__ = ["exp18_vertices", "exp18_edge_crossings", "exp18_count", "exp18_polygon_crossings"]
+__all__ = ["exp18_vertices", "exp18_edges", "exp18_edge_crossings", "exp18_count", "exp18_polygon_crossings"]
 
 _VERTEX_CACHE: dict[int, tuple] = {}
 
@@ -34,24 +34,35 @@ def exp18_vertices(p: Params) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return xs, ys
 
 
+def exp18_edges(p: Params) -> tuple[tuple[float, float, float, float, float], ...]:
+    """The non-horizontal Exp 18 polygon edges as (x1, y1, y2, x2 - x1, y2 - y1) in (log10 v, log10 m),
+    from :func:`exp18_vertices`; computed once per parameter set (horizontal edges never satisfy the
+    half-open rule of :func:`exp18_edge_crossings`)."""
+    hit = _EDGE_CACHE.get(id(p))
+    if hit is not None and hit[0] is p:
+        return hit[1]
+    xs, ys = exp18_vertices(p)
+    n = len(xs)
+    edges = tuple((xs[i], ys[i], ys[(i + 1) % n], xs[(i + 1) % n] - xs[i], ys[(i + 1) % n] - ys[i]) for i in range(n) if ys[i] != ys[(i + 1) % n])
+    if len(_EDGE_CACHE) > 64:
+        _EDGE_CACHE.clear()
+    _EDGE_CACHE[id(p)] = (p, edges)
+    return edges
+
+
+_EDGE_CACHE: dict[int, tuple] = {}
+
+
 def exp18_edge_crossings(log_m, p: Params) -> list[tuple]:
     """Where each non-horizontal Exp 18 polygon edge crosses the mass line log10 m (mass only).
 
     Returns ``[(spans, x_cross), ...]``: ``spans`` is True where the edge
     spans ``log_m`` (half-open rule on the mass coordinate), ``x_cross`` the
-    edge's log10 v at that mass.  The vertices are joined by straight lines
-    in (log10 v, log10 m) (D18).
+    edge's log10 v at that mass, x1 + (log m - y1) (x2 - x1) / (y2 - y1).  The
+    vertices are joined by straight lines in (log10 v, log10 m) (D18).
     """
-    xs, ys = exp18_vertices(p)
-    n = len(xs)
-    out = []
-    for i in range(n):  # loop over the polygon's edges, not over collisions
-        x1, y1, x2, y2 = xs[i], ys[i], xs[(i + 1) % n], ys[(i + 1) % n]
-        if y1 == y2:
-            continue  # horizontal edges never satisfy the half-open rule
-        spans = (y1 > log_m) != (y2 > log_m)
-        out.append((spans, x1 + (log_m - y1) * (x2 - x1) / (y2 - y1)))
-    return out
+    # loop over the polygon's edges, not over collisions
+    return [((y1 > log_m) != (y2 > log_m), x1 + (log_m - y1) * dx / dy) for x1, y1, y2, dx, dy in exp18_edges(p)]
 
 
 def exp18_count(edges: list[tuple], log_v):

@@ -49,43 +49,100 @@ from . import physics as ph
 from .conditions import Undecided
 from .outcomes import LABEL_CODES, OUTCOMES
 from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, validate_inputs
-from .panels import PanelInputs, compile_first_rule, first_rule, growth_code, lazy
+from .panels import PanelInputs, compile_first_rule, first_rule, growth_by_type, growth_code, lazy
 from .products import Products, b1_breakup, breakup_is_target
 
-__all__ = ["ScalarInputs", "APPROX", "classify_floats", "classification_of", "outcome_of"]
+__all__ = ["ScalarInputs", "APPROX", "setup_of", "classify_floats", "outcome_floats"]
 
-_I8 = {k: np.int8(k) for k in range(-1, 128)}  # immutable, so shared
+_I8 = tuple(np.int8(k) for k in range(128)) + (np.int8(-1),)  # index -1 gives np.int8(-1); immutable, so shared
 _BOOL = (np.False_, np.True_)
 _F64 = np.float64
 _ONE = np.float64(1.0)  # immutable, so shared
 _ZERO = np.float64(0.0)
+_new = object.__new__
 _SET_DICT = object.__setattr__
 _B1 = LABEL_CODES["B1"]
+_GROWTH = growth_by_type()  # [ctype][label]: growth code, None where growth_code decides
 (_MLO, _MHI), (_VLO, _VHI) = MASS_LIMITS, VELOCITY_LIMITS
+
+
+# --------------------------------------------------------------------------
+# what the scalar path takes from a parameter set, once per set
+# --------------------------------------------------------------------------
+_FOUR_THIRDS_PI = 4.0 / 3.0 * math.pi
+_SCALAR_FIELDS = ("frag_mass", "frag_largest", "mass_transferred", "mass_eroded", "target_mass_change")
+_SCALAR_SET = frozenset(_SCALAR_FIELDS)
+
+
+class _Setup:
+    """The values of one parameter set the scalar path uses on every call (:func:`setup_of`).
+
+    Each constant is multiplied in the order of the expression of :mod:`~dustmap.model.physics`
+    it is taken from (a parenthesised or leading factor there), so using it changes no bit.
+
+    Attributes
+    ----------
+    p : Params
+    s1 : float
+        5 pi a0 F_roll, the numerator of Eq. S1_threshold (:func:`~dustmap.model.physics.v_s1`).
+    k_radius : float
+        4/3 pi rho0 of :func:`~dustmap.model.physics.radius`.
+    k_s2, k_cent : float
+        The constant factors of the inner terms of :func:`~dustmap.model.physics.v_s2`
+        (2 E0 / (a0^2 eps^2)) and :func:`~dustmap.model.physics.v_centrifugal` (2 pi T / eps^2).
+    phi_c, r_m, G : float
+    p_frag : float
+        ``Classification.p_frag``.
+    empty : dict
+        The immutable fields of an empty :class:`~dustmap.Products` (zeros; frag_index, frag_kappa).
+    """
+
+    __slots__ = ("p", "s1", "k_radius", "k_s2", "k_cent", "phi_c", "r_m", "G", "p_frag", "empty")
+
+    def __init__(self, p):
+        self.p, self.phi_c, self.r_m, self.G, self.p_frag = p, p.phi_c, p.r_m, p.G, float(p.p_frag_b1)
+        self.s1 = p.s1_energy_factor * math.pi * p.a0 * p.F_roll
+        self.k_radius = _FOUR_THIRDS_PI * p.rho0
+        self.k_s2 = 2.0 * p.E0 / (p.a0**2 * p.epsilon**2)
+        self.k_cent = 2.0 * math.pi * p.T / p.epsilon**2
+        self.empty = {**dict.fromkeys(_SCALAR_FIELDS, _ZERO), "frag_index": float(p.lambda_frag), "frag_kappa": float(p.kappa)}
+
+
+_SETUPS: dict[int, _Setup] = {}
+
+
+def setup_of(p) -> _Setup:
+    """The :class:`_Setup` of ``p``, made on first use (held by ``id``, checked by identity; at most 64 kept)."""
+    s = _SETUPS.get(id(p))
+    if s is None or s.p is not p:
+        if len(_SETUPS) >= 64:
+            _SETUPS.clear()
+        s = _SETUPS[id(p)] = _Setup(p)
+    return s
 
 
 # --------------------------------------------------------------------------
 # thresholds of one collision in plain math (see the module docstring)
 # --------------------------------------------------------------------------
-_FOUR_THIRDS_PI = 4.0 / 3.0 * math.pi
 _cbrt = math.cbrt
 _sqrt = math.sqrt
 
 
-def _s2_group(c, name):
+def _s2_group(c):
     """a_mu, hertz, v_s2 and v_cent at once (Eqs. S2_threshold and centrifugal, as ph.v_s2 / ph.v_centrifugal)."""
-    p, m_mu = c.p, c.m_mu
-    k = _FOUR_THIRDS_PI * p.rho0
-    ap, at = _cbrt(c.mp / (k * c.phip)), _cbrt(c.mt / (k * c.phit))
-    a_mu = ap / (1.0 + ap / at)
-    hertz = _cbrt((15.0 / 32.0) * m_mu * a_mu * a_mu / p.G)
-    phi23 = _cbrt(ph.s2_phi(c.phip, c.phit, p))
-    inner_s2 = (2.0 * p.E0 / (p.a0**2 * p.epsilon**2)) * (phi23 * phi23) / m_mu
-    inner_cent = (2.0 * math.pi * p.T / p.epsilon**2) * a_mu / m_mu
+    s, m_mu = c.s, c.m_mu
+    k = s.k_radius
+    ap = _cbrt(c.mp / (k * c.phip))  # ph.radius
+    at = _cbrt(c.mt / (k * c.phit))
+    a_mu = ap / (1.0 + ap / at)  # ph.reduced_radius
+    hertz = _cbrt((15.0 / 32.0) * m_mu * a_mu * a_mu / s.G)  # ph.hertz_factor
+    phi23 = _cbrt(ph.s2_phi(c.phip, c.phit, c.p))
     d = c.__dict__
-    d["a_mu"], d["hertz"] = a_mu, hertz
-    d["v_s2"], d["v_cent"] = hertz * inner_s2 ** (5.0 / 6.0), hertz * inner_cent ** (5.0 / 6.0)
-    return d[name]
+    d["a_mu"] = a_mu
+    d["hertz"] = hertz
+    d["v_s2"] = hertz * (s.k_s2 * (phi23 * phi23) / m_mu) ** (5.0 / 6.0)
+    d["v_cent"] = hertz * (s.k_cent * a_mu / m_mu) ** (5.0 / 6.0)
+    return d
 
 
 def _v_s3_compact(c):
@@ -101,30 +158,42 @@ def _v_s3_porous(c):
 
 
 _MATH = {
-    "a_mu": lambda c: _s2_group(c, "a_mu"),
-    "hertz": lambda c: _s2_group(c, "hertz"),
-    "v_s2": lambda c: _s2_group(c, "v_s2"),
-    "v_cent": lambda c: _s2_group(c, "v_cent"),
+    "a_mu": lambda c: _s2_group(c)["a_mu"],
+    "hertz": lambda c: _s2_group(c)["hertz"],
+    "v_s2": lambda c: _s2_group(c)["v_s2"],
+    "v_cent": lambda c: _s2_group(c)["v_cent"],
     "v_s3_compact": _v_s3_compact,
     "v_s3_porous": _v_s3_porous,
 }
 #: Thresholds that ScalarInputs computes to a few ulp only (their comparisons are guarded).
 APPROX = frozenset({"a_mu", "hertz", "v_s2", "v_cent", "v_s3_porous"})
+#: Quantities that ScalarInputs computes with :class:`PanelInputs`'s own functions on its floats: they
+#: read only the inputs, the parameters and each other, never an :data:`APPROX` threshold (tested), so
+#: they are numpy's bits.  Every other quantity is delegated to a :class:`PanelInputs` of the collision.
+SAME_ON_FLOATS = frozenset({"p_stick_pP", "v_f3_cutoff", "exp18_edges", "exp18_crossings", "exp18_inside", "exp18_below"})
 
 
 class ScalarInputs:
     """One collision (Python floats) for the guarded compiled panel functions.
 
-    Thresholds of :data:`_MATH` are computed with ``math`` on first use; every
-    other quantity (P_stick, the Exp 18 polygon, v_f3_cutoff) is taken from
-    :class:`~dustmap.model.panels.PanelInputs` on the same floats (numpy's bits).
+    Thresholds of :data:`_MATH` are computed with ``math`` on first use; the
+    quantities of :data:`SAME_ON_FLOATS` (P_stick, the Exp 18 polygon,
+    v_f3_cutoff) by :class:`~dustmap.model.panels.PanelInputs`'s functions,
+    any other one is taken from a PanelInputs of the same floats: numpy's bits.
+    The reduced mass and v_S1 are set at once: every panel starts with S1.
+    ``s`` is the :class:`_Setup` of ``p`` (default :func:`setup_of`).
     """
 
-    def __init__(self, mp, mt, v, phip, phit, p):
-        self.mp, self.mt, self.v, self.phip, self.phit, self.p = mp, mt, v, phip, phit, p
-        # every panel starts with S1: its threshold is always needed (ph.reduced_mass, ph.v_s1: the same bits)
-        self.m_mu = m_mu = mp / (1.0 + mp / mt)
-        self.v_s1 = _sqrt(p.s1_energy_factor * math.pi * p.a0 * p.F_roll / m_mu)
+    def __init__(self, mp, mt, v, phip, phit, p, s=None):
+        self.mp = mp
+        self.mt = mt
+        self.v = v
+        self.phip = phip
+        self.phit = phit
+        self.p = p
+        self.s = s = setup_of(p) if s is None else s
+        self.m_mu = m_mu = mp / (1.0 + mp / mt)  # ph.reduced_mass: the same bits
+        self.v_s1 = _sqrt(s.s1 / m_mu)  # ph.v_s1: the same bits
 
     @lazy
     def _exact(self) -> PanelInputs:
@@ -132,7 +201,7 @@ class ScalarInputs:
 
     def exact(self) -> PanelInputs:
         """The same collision as :class:`PanelInputs` (numpy's functions on floats: the batch path's bits)."""
-        c = PanelInputs.__new__(PanelInputs)
+        c = _new(PanelInputs)  # as PanelInputs(mp, mt, v, phip, phit, p) of floats, without its conversions
         c.mp, c.mt, c.v, c.phip, c.phit, c.p, c._m_mu_s1 = self.mp, self.mt, self.v, self.phip, self.phit, self.p, None
         return c
 
@@ -146,94 +215,69 @@ def _delegate(name):
 
 for _name, _x in vars(PanelInputs).items():
     if isinstance(_x, lazy):
-        setattr(ScalarInputs, _name, lazy(_MATH.get(_name) or _delegate(_name), name=_name))
-
-class _Guarded(dict):
-    """panel -> the guarded compiled rule function, compiled on first use."""
-
-    def __missing__(self, panel):
-        fn = self[panel] = compile_first_rule(panel, APPROX)
-        return fn
+        _fn = _MATH.get(_name) or (_x.fn if _name in SAME_ON_FLOATS else _delegate(_name))
+        setattr(ScalarInputs, _name, lazy(_fn, name=_name))
 
 
-_GUARDED_RULE = _Guarded()
+#: Per collision type code, the guarded compiled rule function of its panel (compiled on first use).
+_GUARDED_RULE: list = [None] * len(TYPES)
 
 
+def _guarded_rule(ctype):
+    fn = _GUARDED_RULE[ctype] = compile_first_rule(TYPES[ctype], APPROX)
+    return fn
+
+
+# --------------------------------------------------------------------------
+# one collision: classification, then products
+# --------------------------------------------------------------------------
 def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
     """Validate, order, type and classify one collision of Python floats.
 
-    Returns the tuple (ctype, label, alt, p_label, growth, alt_growth,
-    breakup_is_target, first_is_projectile, mp, mt, phip, phit) of Python
-    numbers, as :func:`dustmap.model.classify._classify_chunk` and
-    :func:`~dustmap.model.collision_types.order_bodies` would give.
+    Body order as :func:`~dustmap.model.collision_types.order_bodies`, type as
+    :func:`~dustmap.model.collision_types.collision_type`, outcome as
+    :func:`~dustmap.model.classify._classify_chunk`.
+
+    Returns
+    -------
+    cls : Classification
+        Of numpy scalars (the module docstring).
+    c : ScalarInputs or PanelInputs
+        The ordered collision (``mp``, ``mt``, ``v``, ``phip``, ``phit``: Python floats).
+    ctype, label, alt : int
+        Type and label codes (``alt`` -1 where the outcome is certain).
     """
     if not (_MLO <= m1 <= _MHI and _MLO <= m2 <= _MHI and _VLO <= v <= _VHI and PHI_MIN <= phi1 <= 1.0 and PHI_MIN <= phi2 <= 1.0):
         validate_inputs(m1, m2, v, phi1, phi2)  # raises the InputError naming the quantity
+    s = _SETUPS.get(id(p))
+    if s is None or s.p is not p:
+        s = setup_of(p)
     if m1 < m2 or (m1 == m2 and phi1 <= phi2):  # D16
         first, mp, mt, phip, phit = True, m1, m2, phi1, phi2
     else:
         first, mp, mt, phip, phit = False, m2, m1, phi2, phi1
-    phi_c = p.phi_c
-    ctype = 4 * (mt > (p.r_m if r_m is None else r_m) * mp) + 2 * (phip >= phi_c) + (phit >= phi_c)
-    panel = TYPES[ctype]
-    c = ScalarInputs(mp, mt, v, phip, phit, p)
+    phi_c = s.phi_c
+    ctype = 4 * (mt > (s.r_m if r_m is None else r_m) * mp) + 2 * (phip >= phi_c) + (phit >= phi_c)
+    c = ScalarInputs(mp, mt, v, phip, phit, p, s)
     try:
-        label, alt, prob = _GUARDED_RULE[panel](c)
+        label, alt, prob = (_GUARDED_RULE[ctype] or _guarded_rule(ctype))(c)
     except Undecided:  # within 1e-12 of an approximate threshold: decide with numpy's bits
         c = c.exact()
-        label, alt, prob = first_rule(panel, c)
-    growth = growth_code(label, ctype, c)
-    alt_growth = growth_code(alt, ctype, c) if alt >= 0 else -1
-    return ctype, label, alt, prob, growth, alt_growth, breakup_is_target(phip, phit, p), first, mp, mt, phip, phit
-
-
-def classification_of(fields, v, p):
-    """A :class:`~dustmap.Classification` of numpy scalars from :func:`classify_floats`'s tuple."""
-    ctype, label, alt, prob, growth, alt_growth, brk, first, mp, mt, phip, phit = fields
-    c = object.__new__(Classification)  # a frozen dataclass: set its __dict__ at once (no per-field __setattr__)
-    _SET_DICT(c, "__dict__", {
-        "ctype": _I8[ctype], "label": _I8[label], "alt_label": _I8[alt], "p_label": _ONE if prob == 1.0 else _F64(prob),
-        "p_frag": float(p.p_frag_b1), "growth": _I8[growth], "alt_growth": _I8[alt_growth],
-        "breakup_is_target": _BOOL[brk], "first_is_projectile": _BOOL[first],
-        "mp": _F64(mp), "mt": _F64(mt), "phip": _F64(phip), "phit": _F64(phit), "v": _F64(v),
-    })  # fmt: skip
-    return c
-
-
-def _products(f: dict, shared: dict, phip: float, phit: float) -> Products:
-    """A Products of numpy scalars from the fields ``f`` a products function set (the rest empty, as
-    :func:`~dustmap.model.products.empty_fields`); ``shared`` holds the immutable values common to the branches."""
-    out = object.__new__(Products)  # a frozen dataclass: set its __dict__ at once
-    d = shared.copy()
-    get = f.get
-    d["mass"] = np.array((get("mass0", 0.0), get("mass1", 0.0), get("mass2", 0.0)))
-    d["phi"] = np.array((get("phi0", phit), get("phi1", phip), get("phi2", phit)))
-    for k in _SCALAR_FIELDS:
-        x = get(k)
-        if x is not None and (x != 0.0 or _copysign(1.0, x) < 0):  # zeros (not -0.0) stay the shared default
-            d[k] = _F64(x)
-    x = get("frag_phi")
-    if x is not None and x != phip:
-        d["frag_phi"] = _F64(x)
-    _SET_DICT(out, "__dict__", d)
-    return out
-
-
-_SCALAR_FIELDS = ("frag_mass", "frag_largest", "mass_transferred", "mass_eroded", "target_mass_change")
-_copysign = math.copysign
-_SHARED: dict = {}
-
-
-def _shared(p, phip: float) -> dict:
-    """The immutable Products values of one collision's three branches (per parameter set: frag_index, kappa)."""
-    base = _SHARED.get(id(p))
-    if base is None or base[0] is not p:
-        if len(_SHARED) > 64:
-            _SHARED.clear()
-        base = _SHARED[id(p)] = (p, {**dict.fromkeys(_SCALAR_FIELDS, _ZERO), "frag_index": float(p.lambda_frag), "frag_kappa": float(p.kappa)})
-    d = base[1].copy()
-    d["frag_phi"] = _F64(phip)
-    return d
+        label, alt, prob = first_rule(TYPES[ctype], c)
+    row = _GROWTH[ctype]
+    growth, alt_growth = row[label], row[alt]
+    if growth is None:
+        growth = growth_code(label, ctype, c)
+    if alt_growth is None:
+        alt_growth = growth_code(alt, ctype, c)
+    cls = _new(Classification)  # a frozen dataclass: set its __dict__ at once (no per-field __setattr__)
+    _SET_DICT(cls, "__dict__", {
+        "ctype": _I8[ctype], "label": _I8[label], "alt_label": _I8[alt], "p_label": _ONE if prob == 1.0 else _ONE * prob,
+        "p_frag": s.p_frag, "growth": _I8[growth], "alt_growth": _I8[alt_growth],
+        "breakup_is_target": _BOOL[breakup_is_target(phip, phit, p)], "first_is_projectile": _BOOL[first],
+        "mp": _ONE * mp, "mt": _ONE * mt, "phip": _ONE * phip, "phit": _ONE * phit, "v": _ONE * v,
+    })  # fmt: skip  (_ONE * x: x as an np.float64, exactly; faster than np.float64(x))
+    return cls, c, ctype, label, alt
 
 
 class _Bodies:
@@ -246,24 +290,55 @@ class _Bodies:
         self.vol_p, self.vol_t = mp / (rho0 * phip), mt / (rho0 * phit)  # ph.volume
 
 
-def outcome_of(fields, v, p, cls):
-    """The :class:`~dustmap.Outcome` of one classified collision: classification and three product branches."""
-    ctype, label, alt = fields[0], fields[1], fields[2]
-    mp, mt, phip, phit = fields[8:12]
+def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
+    """The :class:`~dustmap.Outcome` (class ``cls``) of one collision of Python floats.
+
+    The classification (:func:`classify_floats`), then the products of each branch by
+    the label's products function (:data:`~dustmap.model.outcomes.OUTCOMES`), and the
+    B1 breakup variant from the B1 products (D10), as :func:`dustmap.model.outcome.outcome_of`.
+    """
+    klass, c, ctype, label, alt = classify_floats(m1, m2, v, phi1, phi2, p, r_m)
+    mp, mt, phip, phit = c.mp, c.mt, c.phip, c.phit
     b = _Bodies(ctype, mp, mt, v, phip, phit, p.rho0)
-    made = {}
-    for code in (label, alt):
-        if code >= 0 and code not in made:
-            made[code] = OUTCOMES[code].products(b, p, False)
-    if _B1 in made:  # the B1 breakup variant, from the B1 products already made (D10)
-        made["breakup"] = b1_breakup(made[_B1], b, p)
-    shared = _shared(p, phip)
-    none: dict = {}
-    out = object.__new__(cls)
+    f = OUTCOMES[label].products(b, p, False)
+    fa = OUTCOMES[alt].products(b, p, False) if alt >= 0 else None
+    fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
+    base = setup_of(p).empty.copy()
+    base["frag_phi"] = _F64(phip)
+    out = _new(cls)
     _SET_DICT(out, "__dict__", {
-        "classification": classification_of(fields, v, p),
-        "primary": _products(made[label], shared, phip, phit),
-        "alternative": _products(made[alt] if alt >= 0 else none, shared, phip, phit),
-        "breakup": _products(made.get("breakup", none), shared, phip, phit),
+        "classification": klass,
+        "primary": _products(f, base, phip, phit),
+        "alternative": _products(fa, base, phip, phit),
+        "breakup": _products(fb, base, phip, phit),
     })  # fmt: skip
+    return out
+
+
+_array = np.array
+_zeros = np.zeros
+_copysign = math.copysign
+
+
+def _products(f: dict | None, base: dict, phip: float, phit: float) -> Products:
+    """A Products of numpy scalars from the fields ``f`` a products function set (None: an empty branch).
+
+    ``base`` holds the values of the fields it does not set (as
+    :func:`~dustmap.model.products.empty_fields`): shared numpy scalars, immutable.
+    """
+    d = base.copy()
+    if f is None:
+        d["mass"], d["phi"] = _zeros(3), _array((phit, phip, phit))
+    else:
+        get = f.get
+        d["mass"] = _array((get("mass0", 0.0), get("mass1", 0.0), get("mass2", 0.0)))
+        d["phi"] = _array((get("phi0", phit), get("phi1", phip), get("phi2", phit)))
+        for k, x in f.items():
+            if k in _SCALAR_SET:
+                if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
+                    d[k] = _F64(x)
+            elif k == "frag_phi" and x != phip:
+                d[k] = _F64(x)
+    out = _new(Products)  # a frozen dataclass: set its __dict__ at once
+    _SET_DICT(out, "__dict__", d)
     return out
