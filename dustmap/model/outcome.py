@@ -89,7 +89,10 @@ def outcome(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | No
     (``mass`` and ``phi`` with a trailing axis of length 3).
     """
     p = params if type(params) is Params else _default_params(params)
-    one = as_floats((m1, m2, v, phi1, phi2))
+    if type(m1) is float and type(m2) is float and type(v) is float and type(phi1) is float and type(phi2) is float:
+        one = (m1, m2, v, phi1, phi2)  # as as_floats gives them, sooner
+    else:
+        one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path
         if r_m is not None:
             check_r_m(r_m)

@@ -277,13 +277,14 @@ def nu_weidling(v, p: Params):
     return p.nu_0 * xm.power(v / p.v_ref_weidling, p.nu_index)
 
 
-def dynamic_pressure(v, phi, p: Params):
+def dynamic_pressure(v, phi, p: Params, nu=None):
     """Enhanced dynamic pressure p_dyn = nu(v) rho v^2 / 2, Eq. enh_dyn_pressure [dyn cm^-2].
 
-    rho = rho0 phi, the compacted body's own density (D19).
+    rho = rho0 phi, the compacted body's own density (D19).  ``nu`` may pass a
+    precomputed :func:`nu_weidling` of ``v``.
     """
     v = xm.asarray(v)
-    return nu_weidling(v, p) * 0.5 * p.rho0 * xm.asarray(phi) * v * v
+    return (nu_weidling(v, p) if nu is None else nu) * 0.5 * p.rho0 * xm.asarray(phi) * v * v
 
 
 def phi_comp(pressure, p: Params):
@@ -295,17 +296,25 @@ def phi_comp(pressure, p: Params):
     """
     pr = xm.maximum(xm.asarray(pressure), _TINY)
     x = xm.log10(pr / p.p_m) / p.Delta
-    xpos = xm.maximum(x, 0.0)
-    e = xm.exp(-xpos)
-    high = p.phi_2 - (p.phi_2 - p.phi_1) * e / (1.0 + e)
+    return xm.choose(x >= 0.0, _phi_comp_high, _phi_comp_low, x, pr, p)
+
+
+def _phi_comp_high(x, pr, p: Params):
+    """Eq. guettler_compr_curve at x = (lg p - lg p_m) / Delta (x >= 0 where it is used)."""
+    e = xm.exp(-xm.maximum(x, 0.0))
+    return p.phi_2 - (p.phi_2 - p.phi_1) * e / (1.0 + e)
+
+
+def _phi_comp_low(x, pr, p: Params):
+    """Eq. compr_curve_power_law at pressure ``pr`` (pr < p_m where it is used)."""
     slope = (p.phi_2 - p.phi_1) / (p.phi_2 + p.phi_1) / (2.0 * p.Delta * _LN10)
-    low = 0.5 * (p.phi_1 + p.phi_2) * xm.power(xm.minimum(pr / p.p_m, 1.0), slope)
-    return xm.where(x >= 0.0, high, low)
+    return 0.5 * (p.phi_1 + p.phi_2) * xm.power(xm.minimum(pr / p.p_m, 1.0), slope)
 
 
-def phi_max_b1(v, phi, p: Params):
-    """Saturation filling factor phi_max(v) = f_c phi_comp(p_dyn), Eq. B1_phi_max_scale."""
-    return p.f_c * phi_comp(dynamic_pressure(v, phi, p), p)
+def phi_max_b1(v, phi, p: Params, nu=None):
+    """Saturation filling factor phi_max(v) = f_c phi_comp(p_dyn), Eq. B1_phi_max_scale (``nu``: as
+    :func:`dynamic_pressure`)."""
+    return p.f_c * phi_comp(dynamic_pressure(v, phi, p, nu), p)
 
 
 def b1_compaction(v_body, phi, p: Params):
@@ -315,7 +324,8 @@ def b1_compaction(v_body, phi, p: Params):
     body's own centre-of-mass velocity (Eqs. red_mass_1/2).
     """
     phi = xm.asarray(phi)
-    inc = xm.maximum(phi_max_b1(v_body, phi, p) - phi, 0.0) / xm.maximum(nu_weidling(v_body, p), 1.0)
+    nu = nu_weidling(v_body, p)
+    inc = xm.maximum(phi_max_b1(v_body, phi, p, nu) - phi, 0.0) / xm.maximum(nu, 1.0)
     return xm.minimum(phi + inc, 1.0)
 
 

@@ -199,11 +199,7 @@ def products_s2(b: Bodies, p, breakup=False) -> dict:
 
 def products_s3(b: Bodies, p, breakup=False) -> dict:
     """S3: Eq. porosity_S3 with Eq. S3_new_vol_porous / S3_crater_volume (D13)."""
-    v_new = xm.where(
-        b.phip >= p.phi_c,
-        ph.s3_new_volume_compact(b.vol_t, b.vol_p, b.mp, b.v, p),
-        ph.s3_new_volume_porous(b.vol_t, b.vol_p, b.mp, b.v, p),
-    )
+    v_new = xm.choose(b.phip >= p.phi_c, ph.s3_new_volume_compact, ph.s3_new_volume_porous, b.vol_t, b.vol_p, b.mp, b.v, p)
     solid = b.vol_t * b.phit + b.vol_p * b.phip
     v_new = xm.clip(v_new, solid, b.vol_t + b.vol_p)
     return _merged(b, xm.minimum(solid / v_new, 1.0))
@@ -218,7 +214,7 @@ def products_s4(b: Bodies, p, breakup=False) -> dict:
     mp, mt, v, phip = b.mp, b.mt, b.v, b.phip
     dm = xm.where(b.ctype == _T["pc"], ph.f3_transfer_mass(mp, phip, mt, b.phit, v, p), p.s4_transfer_fraction * mp)
     frag = mp - dm
-    mu = xm.where(b.ctype == _T["cC"], ph.mu_agag(v, p), ph.mu_exp(v, p))
+    mu = xm.choose(b.ctype == _T["cC"], ph.mu_agag, ph.mu_exp, v, p)
     return {
         "mass0": mt + dm,
         "phi0": ph.porosity_s2b(b.vol_t, b.phit, dm / (p.rho0 * phip), phip, p),
@@ -287,7 +283,7 @@ def products_f2(b: Bodies, p, breakup=False) -> dict:
     stays intact (D20: "only the porous aggregate is able to fragment").
     """
     mp, mt, v, phip, phit = b.mp, b.mt, b.v, b.phip, b.phit
-    dm = xm.where(phit < p.phi_c, ph.erosion_mass_porous(mp, v, p), ph.erosion_mass_compact(mp, v, p))
+    dm = xm.choose(phit < p.phi_c, ph.erosion_mass_porous, ph.erosion_mass_compact, mp, v, p)
     dm = xm.minimum(dm, mt)
     keep = phip >= p.phi_c
     m_in = xm.where(keep, 0.0, mp)  # projectile mass in the ejecta

@@ -246,6 +246,8 @@ def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
         The ordered collision (``mp``, ``mt``, ``v``, ``phip``, ``phit``: Python floats).
     ctype, label, alt : int
         Type and label codes (``alt`` -1 where the outcome is certain).
+    s : _Setup
+        Of ``p``.
     """
     if not (_MLO <= m1 <= _MHI and _MLO <= m2 <= _MHI and _VLO <= v <= _VHI and PHI_MIN <= phi1 <= 1.0 and PHI_MIN <= phi2 <= 1.0):
         validate_inputs(m1, m2, v, phi1, phi2)  # raises the InputError naming the quantity
@@ -257,7 +259,7 @@ def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
     else:
         first, mp, mt, phip, phit = False, m2, m1, phi2, phi1
     phi_c = s.phi_c
-    ctype = 4 * (mt > (s.r_m if r_m is None else r_m) * mp) + 2 * (phip >= phi_c) + (phit >= phi_c)
+    ctype = 4 * (mt > (s.r_m if r_m is None else float(r_m)) * mp) + 2 * (phip >= phi_c) + (phit >= phi_c)  # an int
     c = ScalarInputs(mp, mt, v, phip, phit, p, s)
     try:
         label, alt, prob = (_GUARDED_RULE[ctype] or _guarded_rule(ctype))(c)
@@ -277,7 +279,7 @@ def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
         "breakup_is_target": _BOOL[breakup_is_target(phip, phit, p)], "first_is_projectile": _BOOL[first],
         "mp": _ONE * mp, "mt": _ONE * mt, "phip": _ONE * phip, "phit": _ONE * phit, "v": _ONE * v,
     })  # fmt: skip  (_ONE * x: x as an np.float64, exactly; faster than np.float64(x))
-    return cls, c, ctype, label, alt
+    return cls, c, ctype, label, alt, s
 
 
 class _Bodies:
@@ -286,8 +288,14 @@ class _Bodies:
     __slots__ = ("ctype", "mp", "mt", "v", "phip", "phit", "vol_p", "vol_t")
 
     def __init__(self, ctype, mp, mt, v, phip, phit, rho0):
-        self.ctype, self.mp, self.mt, self.v, self.phip, self.phit = ctype, mp, mt, v, phip, phit
-        self.vol_p, self.vol_t = mp / (rho0 * phip), mt / (rho0 * phit)  # ph.volume
+        self.ctype = ctype
+        self.mp = mp
+        self.mt = mt
+        self.v = v
+        self.phip = phip
+        self.phit = phit
+        self.vol_p = mp / (rho0 * phip)  # ph.volume: the same bits
+        self.vol_t = mt / (rho0 * phit)
 
 
 def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
@@ -297,48 +305,60 @@ def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     the label's products function (:data:`~dustmap.model.outcomes.OUTCOMES`), and the
     B1 breakup variant from the B1 products (D10), as :func:`dustmap.model.outcome.outcome_of`.
     """
-    klass, c, ctype, label, alt = classify_floats(m1, m2, v, phi1, phi2, p, r_m)
+    klass, c, ctype, label, alt, s = classify_floats(m1, m2, v, phi1, phi2, p, r_m)
     mp, mt, phip, phit = c.mp, c.mt, c.phip, c.phit
     b = _Bodies(ctype, mp, mt, v, phip, phit, p.rho0)
     f = OUTCOMES[label].products(b, p, False)
     fa = OUTCOMES[alt].products(b, p, False) if alt >= 0 else None
     fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
-    base = setup_of(p).empty.copy()
-    base["frag_phi"] = _F64(phip)
+    base = s.empty.copy()
+    base["frag_phi"] = _ONE * phip
+    phi = _array((phit, phip, phit))  # the placeholders of empty_fields; copied before a branch changes them
     out = _new(cls)
     _SET_DICT(out, "__dict__", {
         "classification": klass,
-        "primary": _products(f, base, phip, phit),
-        "alternative": _products(fa, base, phip, phit),
-        "breakup": _products(fb, base, phip, phit),
+        "primary": _products(f, base, phi.copy(), phip),
+        "alternative": _empty(base, phi.copy()) if fa is None else _products(fa, base, phi.copy(), phip),
+        "breakup": _empty(base, phi) if fb is None else _products(fb, base, phi, phip),
     })  # fmt: skip
     return out
 
 
 _array = np.array
-_zeros = np.zeros
+_Z3 = np.zeros(3)  # only ever copied
 _copysign = math.copysign
+_SLOTS = {f"{name}{i}": (name == "mass", i) for name in ("mass", "phi") for i in range(3)}
 
 
-def _products(f: dict | None, base: dict, phip: float, phit: float) -> Products:
-    """A Products of numpy scalars from the fields ``f`` a products function set (None: an empty branch).
+def _products(f: dict, base: dict, phi: np.ndarray, phip: float) -> Products:
+    """A Products of numpy scalars from the fields ``f`` a products function set.
 
     ``base`` holds the values of the fields it does not set (as
-    :func:`~dustmap.model.products.empty_fields`): shared numpy scalars, immutable.
+    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable), ``phi`` the
+    placeholder filling factors (phi_t, phi_p, phi_t), a (3,) array of the branch's own.
     """
     d = base.copy()
-    if f is None:
-        d["mass"], d["phi"] = _zeros(3), _array((phit, phip, phit))
-    else:
-        get = f.get
-        d["mass"] = _array((get("mass0", 0.0), get("mass1", 0.0), get("mass2", 0.0)))
-        d["phi"] = _array((get("phi0", phit), get("phi1", phip), get("phi2", phit)))
-        for k, x in f.items():
-            if k in _SCALAR_SET:
-                if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
-                    d[k] = _F64(x)
-            elif k == "frag_phi" and x != phip:
-                d[k] = _F64(x)
+    d["mass"] = mass = _Z3.copy()
+    d["phi"] = phi
+    for k, x in f.items():
+        slot = _SLOTS.get(k)
+        if slot is not None:  # mass0 .. phi2
+            (mass if slot[0] else phi)[slot[1]] = x
+        elif k in _SCALAR_SET:
+            if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
+                d[k] = _ONE * x
+        elif k == "frag_phi" and x != phip:
+            d[k] = _ONE * x
     out = _new(Products)  # a frozen dataclass: set its __dict__ at once
+    _SET_DICT(out, "__dict__", d)
+    return out
+
+
+def _empty(base: dict, phi: np.ndarray) -> Products:
+    """The Products of an empty branch (no such outcome): as :func:`_products` of no fields."""
+    d = base.copy()
+    d["mass"] = _Z3.copy()
+    d["phi"] = phi
+    out = _new(Products)
     _SET_DICT(out, "__dict__", d)
     return out

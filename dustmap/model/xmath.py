@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-__all__ = ["asarray", "cbrt", "sqrt", "power", "log10", "exp", "minimum", "maximum", "where", "clip", "is_scalar"]
+__all__ = ["asarray", "cbrt", "sqrt", "power", "log10", "exp", "minimum", "maximum", "where", "choose", "clip", "is_scalar"]
 
 _np_cbrt = np.cbrt
 _np_power = np.power
@@ -97,3 +97,15 @@ def where(cond, a, b):
     if type(cond) is bool:
         return a if cond else b
     return np.where(cond, a, b)
+
+
+def choose(cond, f, g, *args):
+    """``where(cond, f(*args), g(*args))``, but for a Python bool condition only the chosen function is called.
+
+    For two equations of which a collision takes one (a porous or a compact target, ...): one
+    collision of floats computes only its own, a batch both (the values are the same bits).
+    """
+    if type(cond) is bool:
+        return f(*args) if cond else g(*args)
+    return np.where(cond, f(*args), g(*args))
+
