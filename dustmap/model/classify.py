@@ -399,9 +399,8 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     if r_m is not None:
         check_r_m(r_m)
     if type(m1) is float and type(m2) is float and type(v) is float and type(phi1) is float and type(phi2) is float:
-        one = (m1, m2, v, phi1, phi2)  # as as_floats gives them, sooner
-    else:
-        one = as_floats((m1, m2, v, phi1, phi2))
+        return (_SCALAR or scalar_path()).classify_floats(m1, m2, v, phi1, phi2, p, r_m)[0]  # as below, sooner
+    one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
         return (_SCALAR or scalar_path()).classify_floats(*one, p, r_m)[0]
     arrs = input_arrays(m1, m2, v, phi1, phi2)

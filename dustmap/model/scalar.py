@@ -282,22 +282,6 @@ def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
     return cls, c, ctype, label, alt, s
 
 
-class _Bodies:
-    """One collision for the products functions (the attributes of :class:`~dustmap.model.products.Bodies`)."""
-
-    __slots__ = ("ctype", "mp", "mt", "v", "phip", "phit", "vol_p", "vol_t")
-
-    def __init__(self, ctype, mp, mt, v, phip, phit, rho0):
-        self.ctype = ctype
-        self.mp = mp
-        self.mt = mt
-        self.v = v
-        self.phip = phip
-        self.phit = phit
-        self.vol_p = mp / (rho0 * phip)  # ph.volume: the same bits
-        self.vol_t = mt / (rho0 * phit)
-
-
 def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     """The :class:`~dustmap.Outcome` (class ``cls``) of one collision of Python floats.
 
@@ -306,8 +290,12 @@ def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     B1 breakup variant from the B1 products (D10), as :func:`dustmap.model.outcome.outcome_of`.
     """
     klass, c, ctype, label, alt, s = classify_floats(m1, m2, v, phi1, phi2, p, r_m)
-    mp, mt, phip, phit = c.mp, c.mt, c.phip, c.phit
-    b = _Bodies(ctype, mp, mt, v, phip, phit, p.rho0)
+    # the collision's inputs serve as the products functions' Bodies (the attributes of products.Bodies)
+    mp, mt, phip, phit, rho0 = c.mp, c.mt, c.phip, c.phit, p.rho0
+    b = c
+    b.ctype = ctype
+    b.vol_p = mp / (rho0 * phip)  # ph.volume: the same bits
+    b.vol_t = mt / (rho0 * phit)
     f = OUTCOMES[label].products(b, p, False)
     fa = OUTCOMES[alt].products(b, p, False) if alt >= 0 else None
     fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
