@@ -403,7 +403,11 @@ def classify(m1, m2, v, phi1, phi2, params: Params | None = None, r_m: float | N
     one = as_floats((m1, m2, v, phi1, phi2))
     if one is not None:  # a single collision: the scalar path (same rules and equations, Python floats)
         return (_SCALAR or scalar_path()).classify_floats(*one, p, r_m)[0]
-    arrs = input_arrays(m1, m2, v, phi1, phi2)
+    return _classify_batch(input_arrays(m1, m2, v, phi1, phi2), p, r_m)
+
+
+def _classify_batch(arrs: list, p: Params, r_m) -> Classification:
+    """:func:`classify` of the broadcast float64 input arrays ``arrs`` (m1, m2, v, phi1, phi2), chunk by chunk."""
     kernel = _KERNEL or kernel_dispatch()
     if kernel.wanted(arrs[0].size):  # the optional compiled kernel (dustmap[fast]; docs/model.md Sect. 8)
         return kernel.classify_arrays(*arrs, p, r_m)
