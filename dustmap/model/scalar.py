@@ -52,7 +52,7 @@ from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, val
 from .panels import PanelInputs, compile_first_rule, first_rule, growth_by_type, growth_code, lazy
 from .products import Products, b1_breakup, breakup_is_target
 
-__all__ = ["ScalarInputs", "APPROX", "setup_of", "classify_floats", "outcome_floats"]
+__all__ = ["ScalarInputs", "scalar_inputs", "APPROX", "SAME_ON_FLOATS", "setup_of", "classify_floats", "outcome_floats"]
 
 _I8 = tuple(np.int8(k) for k in range(128)) + (np.int8(-1),)  # index -1 gives np.int8(-1); immutable, so shared
 _BOOL = (np.False_, np.True_)
@@ -180,20 +180,8 @@ class ScalarInputs:
     quantities of :data:`SAME_ON_FLOATS` (P_stick, the Exp 18 polygon,
     v_f3_cutoff) by :class:`~dustmap.model.panels.PanelInputs`'s functions,
     any other one is taken from a PanelInputs of the same floats: numpy's bits.
-    The reduced mass and v_S1 are set at once: every panel starts with S1.
-    ``s`` is the :class:`_Setup` of ``p`` (default :func:`setup_of`).
+    Made by :func:`scalar_inputs`.
     """
-
-    def __init__(self, mp, mt, v, phip, phit, p, s=None):
-        self.mp = mp
-        self.mt = mt
-        self.v = v
-        self.phip = phip
-        self.phit = phit
-        self.p = p
-        self.s = s = setup_of(p) if s is None else s
-        self.m_mu = m_mu = mp / (1.0 + mp / mt)  # ph.reduced_mass: the same bits
-        self.v_s1 = _sqrt(s.s1 / m_mu)  # ph.v_s1: the same bits
 
     @lazy
     def _exact(self) -> PanelInputs:
@@ -204,6 +192,24 @@ class ScalarInputs:
         c = _new(PanelInputs)  # as PanelInputs(mp, mt, v, phip, phit, p) of floats, without its conversions
         c.mp, c.mt, c.v, c.phip, c.phit, c.p, c._m_mu_s1 = self.mp, self.mt, self.v, self.phip, self.phit, self.p, None
         return c
+
+
+def scalar_inputs(mp, mt, v, phip, phit, p, s=None) -> ScalarInputs:
+    """The :class:`ScalarInputs` of one ordered collision of floats (``s``: the :class:`_Setup` of ``p``).
+
+    The reduced mass and v_S1 are set at once: every panel starts with S1.
+    """
+    c = _new(ScalarInputs)  # no __init__: a plain function call is cheaper than a class call
+    c.mp = mp
+    c.mt = mt
+    c.v = v
+    c.phip = phip
+    c.phit = phit
+    c.p = p
+    c.s = s = setup_of(p) if s is None else s
+    c.m_mu = m_mu = mp / (1.0 + mp / mt)  # ph.reduced_mass: the same bits
+    c.v_s1 = _sqrt(s.s1 / m_mu)  # ph.v_s1: the same bits
+    return c
 
 
 def _delegate(name):
@@ -260,7 +266,7 @@ def classify_floats(m1, m2, v, phi1, phi2, p, r_m):
         first, mp, mt, phip, phit = False, m2, m1, phi2, phi1
     phi_c = s.phi_c
     ctype = 4 * (mt > (s.r_m if r_m is None else float(r_m)) * mp) + 2 * (phip >= phi_c) + (phit >= phi_c)  # an int
-    c = ScalarInputs(mp, mt, v, phip, phit, p, s)
+    c = scalar_inputs(mp, mt, v, phip, phit, p, s)
     try:
         label, alt, prob = (_GUARDED_RULE[ctype] or _guarded_rule(ctype))(c)
     except Undecided:  # within 1e-12 of an approximate threshold: decide with numpy's bits

@@ -118,7 +118,7 @@ def test_math_thresholds_match_physics(params):
     m1, m2, v, phi1, phi2 = make_sample(20000, seed=3)
     worst = 0.0
     for args in zip(*(x.tolist() for x in (np.minimum(m1, m2), np.maximum(m1, m2), v, phi1, phi2))):
-        s = sc.ScalarInputs(*args, params)
+        s = sc.scalar_inputs(*args, params)
         e = s.exact()
         for name in sorted(sc.APPROX | {"m_mu", "v_s1", "v_s3_compact"}):
             a, b = getattr(s, name), getattr(e, name)
@@ -131,7 +131,7 @@ def test_math_thresholds_match_physics(params):
 def test_exact_quantities_are_the_same_bits(params):
     m1, m2, v, phi1, phi2 = make_sample(5000, seed=4)
     for args in zip(*(x.tolist() for x in (np.minimum(m1, m2), np.maximum(m1, m2), v, phi1, phi2))):
-        s = sc.ScalarInputs(*args, params)
+        s = sc.scalar_inputs(*args, params)
         e = s.exact()
         for name in ("m_mu", "v_s1", "v_s3_compact", "p_stick_pP", "v_f3_cutoff"):
             assert getattr(s, name) == getattr(e, name), name
