@@ -5,7 +5,11 @@ same bits; so must every product (the products code is shared and uses
 numpy's transcendental functions on floats, dustmap/model/xmath.py).  Drift
 between the scalar path's math thresholds and dustmap/model/physics.py fails
 here: each is compared with PanelInputs to 1e-14, and the whole path on the
-golden grid, on every stability case and on 1e5 random collisions.
+golden grid, on every stability case and on 1e5 random collisions.  The
+shortcuts of the scalar path are checked one by one: the quantities it runs
+with PanelInputs' own functions (SAME_ON_FLOATS), the per-type growth table,
+xmath.choose (one equation for a float, both for arrays), the precomputed
+polygon edges, the per-set constants and the branch arrays (each its own).
 """
 
 import math
@@ -133,8 +137,80 @@ def test_exact_quantities_are_the_same_bits(params):
     for args in zip(*(x.tolist() for x in (np.minimum(m1, m2), np.maximum(m1, m2), v, phi1, phi2))):
         s = sc.scalar_inputs(*args, params)
         e = s.exact()
-        for name in ("m_mu", "v_s1", "v_s3_compact", "p_stick_pP", "v_f3_cutoff"):
+        for name in ("m_mu", "v_s1", "v_s3_compact") + tuple(sorted(sc.SAME_ON_FLOATS)):
             assert getattr(s, name) == getattr(e, name), name
+
+
+def test_same_on_floats_read_no_approximate_threshold():
+    # ScalarInputs runs PanelInputs' own functions for these: none may read a math (APPROX) threshold
+    lazies = {k for k, x in vars(PanelInputs).items() if isinstance(x, sc.lazy)}
+    assert sc.SAME_ON_FLOATS <= lazies
+    for name in sc.SAME_ON_FLOATS:
+        read = set(vars(PanelInputs)[name].fn.__code__.co_names)
+        assert not read & sc.APPROX, name
+        assert read & lazies <= sc.SAME_ON_FLOATS | {"m_mu", "v_s1"}, name
+
+
+def test_polygon_quantities_on_floats(params):
+    # the Exp 18 flags of ScalarInputs (PanelInputs' functions on floats) against a batch PanelInputs, on and off the polygon
+    pts = np.array([p for p in _stability_points(params) if p[1] >= 1e3 * p[0]] + [(10**lm, 1.0, 10**lv, 0.15, 0.64) for lm in np.linspace(-11, -3, 41) for lv in np.linspace(0, 3.5, 41)])
+    mp, mt, v, phip, phit = (pts[:, k] for k in range(5))
+    batch = PanelInputs(mp, mt, v, phip, phit, params)
+    for i, args in enumerate(zip(*(x.tolist() for x in (mp, mt, v, phip, phit)))):
+        one = sc.scalar_inputs(*args, params)
+        for name in ("exp18_inside", "exp18_below", "exp18_crossings"):
+            assert getattr(one, name) == getattr(batch, name)[i], (name, args)
+
+
+def test_growth_table_matches_growth_code(params):
+    from dustmap.model.panels import growth_by_type, growth_code
+
+    table = growth_by_type()
+    for ctype, row in enumerate(table):
+        assert row[-1] == -1 and len(row) == len(dustmap.LABELS) + 1
+        for label, g in enumerate(row[:-1]):
+            for v in (1.0, 500.0, 2000.0):
+                c = sc.scalar_inputs(1e-3, 1.0, v, 0.15, 0.64, params)
+                want = growth_code(label, ctype, c)
+                assert g is None or g == want, (ctype, label, v)
+
+
+def test_products_arrays_are_each_branchs_own(params):
+    # one np.array per collision is copied into every branch: no two arrays share memory, none is a template
+    args = (1e-7, 1e-1, 100.0, 0.15, 0.64)  # the Exp 18 island: S2 / B1 and its breakup, three full branches
+    o = outcome(*args, params)
+    ref = outcome(*args, params)
+    arrays = [getattr(getattr(o, b), f) for b in ("primary", "alternative", "breakup") for f in ("mass", "phi")]
+    for i, a in enumerate(arrays):
+        assert a.shape == (3,) and a.dtype == np.float64 and a.flags.writeable and a.flags.owndata
+        assert not any(np.shares_memory(a, b) for b in arrays[i + 1:])
+    for a in arrays:
+        a[...] = -1.0
+    empty = outcome(1e-3, 2e-3, 0.01, 0.15, 0.15, params)  # S1: two empty branches
+    again = outcome(*args, params)
+    for b in ("primary", "alternative", "breakup"):
+        for f in ("mass", "phi"):
+            _same(getattr(getattr(again, b), f), getattr(getattr(ref, b), f), (b, f))
+    assert np.all(empty.alternative.mass == 0.0) and np.all(empty.breakup.mass == 0.0)
+    assert not np.shares_memory(empty.alternative.phi, empty.breakup.phi)
+
+
+@pytest.mark.parametrize("r_m", [100, np.float64(100.0), np.float32(100.0), np.array(100.0), np.int64(100)])
+def test_r_m_of_any_accepted_type(params, r_m):
+    # the type code stays an int8 of the same value whatever number type r_m is
+    sample = make_sample(500, seed=12)
+    check_scalar_equals_vector(*sample, params, products=True, r_m=r_m)
+    c = classify(1e-3, 0.5, 1.0, 0.15, 0.15, params, r_m=r_m)
+    assert type(c.ctype) is np.int8 and dustmap.TYPES[c.ctype] == "pP"
+
+
+def test_setup_follows_the_parameter_set(params):
+    a = sc.setup_of(params)
+    assert sc.setup_of(params) is a and a.p is params
+    other = params.replace(a0=params.a0 * 2)
+    b = sc.setup_of(other)
+    assert b is not a and b.p is other
+    assert sc.scalar_inputs(1e-3, 2e-3, 1.0, 0.3, 0.3, other).v_s1 == float(ph.v_s1(ph.reduced_mass(np.array(1e-3), 2e-3), other))
 
 
 @pytest.mark.parametrize("fn, arg", [(xm.cbrt, None), (xm.log10, None), (xm.exp, None), (lambda x: xm.power(x, 5 / 6), None), (lambda x: xm.power(x, 4.0), None), (lambda x: xm.power(x, -1.1), None)])
@@ -147,6 +223,46 @@ def test_xmath_float_equals_array(fn, arg):
     one = np.array([fn(t) for t in x.tolist()])
     assert type(fn(float(x[0]))) is float
     np.testing.assert_array_equal(one, arr)
+
+
+@pytest.mark.parametrize("case", ["phi_comp", "b1_compaction", "erosion", "mu", "s3_volume"])
+def test_choose_on_floats_equals_arrays(params, case):
+    # xm.choose calls one equation for a float and both for arrays: the same bits either way
+    rng = np.random.default_rng(6)
+    n = 4000
+    x = 10 ** rng.uniform(-6, 8, n)  # pressures around p_m, velocities, masses
+    phi = rng.uniform(0.05, 1.0, n)
+    fns = {
+        "phi_comp": lambda a, f: ph.phi_comp(a, params),
+        "b1_compaction": lambda a, f: ph.b1_compaction(a * 1e-4, f, params),
+        "erosion": lambda a, f: xm.choose(f < params.phi_c, ph.erosion_mass_porous, ph.erosion_mass_compact, a * 1e-8, 100.0 * f, params),
+        "mu": lambda a, f: xm.choose(f < 0.5, ph.mu_agag, ph.mu_exp, a * 1e-4, params),
+        "s3_volume": lambda a, f: xm.choose(f >= params.phi_c, ph.s3_new_volume_compact, ph.s3_new_volume_porous, a, a * f, a * 1e-3, 300.0, params),
+    }
+    fn = fns[case]
+    arr = fn(x, phi)
+    one = [fn(a, f) for a, f in zip(x.tolist(), phi.tolist())]
+    assert all(type(t) is float for t in one)
+    np.testing.assert_array_equal(np.array(one), arr)
+
+
+def test_polygon_edges_are_the_vertices_edges(params):
+    # exp18_edges (computed once per set) against the edge formula written on the vertices
+    from dustmap.model.polygon import exp18_edge_crossings, exp18_vertices
+
+    for p in (params, params.replace(exp18_polygon_v=(10.0, 1000.0, 1000.0, 10.0), exp18_polygon_m=(1e-9, 1e-9, 1e-5, 1e-5))):
+        xs, ys = exp18_vertices(p)
+        n = len(xs)
+        lm = np.log10(10 ** np.random.default_rng(9).uniform(-11, -2, 3000))
+        want = [((ys[i] > lm) != (ys[(i + 1) % n] > lm), xs[i] + (lm - ys[i]) * (xs[(i + 1) % n] - xs[i]) / (ys[(i + 1) % n] - ys[i])) for i in range(n) if ys[i] != ys[(i + 1) % n]]
+        got = exp18_edge_crossings(lm, p)
+        assert len(got) == len(want)
+        for (s1, x1), (s2, x2) in zip(got, want):
+            np.testing.assert_array_equal(s1, s2)
+            np.testing.assert_array_equal(x1, x2)
+        for k in range(0, lm.size, 100):  # floats: the same values
+            for (s1, x1), (s2, x2) in zip(exp18_edge_crossings(float(lm[k]), p), want):
+                assert s1 == s2[k] and x1 == x2[k]
 
 
 def test_scalar_inputs_take_the_scalar_path(params):
