@@ -44,6 +44,7 @@ _K_CACHE: dict = {}
 def constants(p, r_m, names) -> np.ndarray:
     """The vector ``K`` of the kernel (entries ``names``, the module's ``CONSTANT_NAMES``) for the
     parameter set ``p`` and the ``r_m`` override; computed once per parameter set."""
+    r_m = None if r_m is None else float(r_m)  # a 0-d array (accepted by check_r_m) is not hashable
     key = (id(p), r_m, names)
     hit = _K_CACHE.get(key)
     if hit is not None and hit[0] is p:

@@ -16,17 +16,31 @@ S3 threshold of a compact projectile, the reduced mass) are the same bits as
 numpy's; the three with cube roots and fractional powers (v_S2, v_cent,
 v_S3 of a porous projectile, :data:`APPROX`) differ from numpy's by at most
 ~20 ulp.  Their comparisons are *guarded*
-(:meth:`~dustmap.model.conditions.Cond.compile_guarded`): within a relative
+(:meth:`~dustmap.model.conditions.Cmp.atom_code`): within a relative
 1e-12 of such a threshold the scalar path does not decide but recomputes the
 collision with :class:`~dustmap.model.panels.PanelInputs` on floats, which
 uses numpy's functions (:mod:`dustmap.model.xmath`) and so gives the batch
-path's bits.  Probabilities (P_stick), the Exp 18 polygon and all products
-are computed by the shared code itself (numpy's transcendental functions on
-floats), so they are the same bits as for a batch.  These math formulas are
-the only second form of an equation in the package; ``tests/model/
-test_scalar_path.py`` compares each with :class:`PanelInputs` to 1e-14 and
-the whole scalar path with the batch path on the golden grid, the stability
-cases and 1e5 random collisions, so any drift fails.
+path's bits.  Probabilities (P_stick), the Exp 18 polygon and v_f3_cutoff
+(:data:`SAME_ON_FLOATS`) are computed by PanelInputs' own functions on the
+floats, and all products by the shared products code (numpy's transcendental
+functions on floats), so they are the same bits as for a batch.  These math
+formulas are the only second form of an equation in the package;
+``tests/model/test_scalar_path.py`` compares each with :class:`PanelInputs`
+to 1e-14 and the whole scalar path with the batch path on the golden grid,
+the stability cases and 1e5 random collisions, so any drift fails.
+
+Speed (docs/performance.md).  A call's cost is Python object work, not the
+model: validation, a :class:`ScalarInputs`, the rule function, a
+Classification of 14 numpy scalars (~1 us); an Outcome adds the products
+functions (numpy's ``power``/``log10``/``exp`` on a float, ~0.5-1 us a call,
+to stay bit-identical) and three Products of two (3,) arrays each.  What can
+be done once is done once: per parameter set (:func:`setup_of`: constants of
+Eqs. S1_threshold, S2_threshold and centrifugal, multiplied in the physics
+functions' order, so the same bits; the fields of an empty Products), per
+panel (the compiled rule function) and per collision (one np.array of the
+placeholder filling factors, copied into each branch; the ScalarInputs also
+serves as the products functions' bodies).  Numpy scalars are made as
+``_ONE * x`` (1.0 * x is exact), faster than ``np.float64(x)``.
 
 Result types: the fields of :class:`~dustmap.Classification` and the scalar
 fields of :class:`~dustmap.Products` are numpy scalars (``np.int8``,
@@ -56,7 +70,6 @@ __all__ = ["ScalarInputs", "scalar_inputs", "APPROX", "SAME_ON_FLOATS", "setup_o
 
 _I8 = tuple(np.int8(k) for k in range(128)) + (np.int8(-1),)  # index -1 gives np.int8(-1); immutable, so shared
 _BOOL = (np.False_, np.True_)
-_F64 = np.float64
 _ONE = np.float64(1.0)  # immutable, so shared
 _ZERO = np.float64(0.0)
 _new = object.__new__

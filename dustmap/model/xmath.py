@@ -17,7 +17,10 @@ a numpy scalar call runs the same inner loop as an array element, checked by
 ``tests/model/test_scalar_path.py``), never ``math``.  ``x ** y`` with an
 array ``x`` dispatches to ``np.power`` (also for y = 2, 0.5: the results are
 the same bits, tested), so :func:`power` is the one spelling of a
-non-constant power.
+non-constant power.  :func:`choose` selects between two equations: for one
+collision only the chosen one is computed (numpy's functions on a float are
+the expensive part of the scalar path: ~150 ns for one argument, ~550 ns for
+``power``).
 """
 
 from __future__ import annotations
