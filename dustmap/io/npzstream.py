@@ -21,6 +21,8 @@ import zlib
 
 import numpy as np
 
+from . import crc32
+
 __all__ = ["NpzStream"]
 
 _NPY_HEADER = 128  # bytes of the fixed-size .npy v1.0 header (a multiple of 64)
@@ -31,12 +33,8 @@ _DOS_DATE = (0 << 9) | (1 << 5) | 1  # 1980-01-01, 00:00: reproducible archives
 # CRC-32: zero runs, and a member's CRC when its header changes
 # --------------------------------------------------------------------------
 def _crc_zeros(crc: int, count: int) -> int:
-    """CRC-32 continued over ``count`` zero bytes (at zlib's speed, in 1 MiB blocks)."""
-    block = bytes(min(count, 1 << 20))
-    while count > len(block):
-        crc = zlib.crc32(block, crc)
-        count -= len(block)
-    return zlib.crc32(bytes(count), crc)
+    """CRC-32 continued over ``count`` zero bytes (:func:`dustmap.io.crc32.zeros`, without the bytes)."""
+    return crc32.zeros(crc, count)
 
 
 def _replace_header_crc(crc: int, old: bytes, new: bytes, tail: int) -> int:
@@ -110,19 +108,33 @@ class NpzStream:
         self.crc = [zlib.crc32(_npy_header(m[1], self.capacity)) for m in self.members]
         self.index = {m[0][:-4].decode(): k for k, m in enumerate(self.members)}
 
-    def append(self, arrays) -> None:
-        """Write the next rows of every column (equal lengths)."""
+    def append(self, arrays, crcs=None) -> None:
+        """Write the next rows of every column (equal lengths).
+
+        Parameters
+        ----------
+        arrays : mapping name -> 1-D array
+            The rows of each column, converted to the column's dtype if needed.
+        crcs : mapping name -> int, optional
+            The CRC-32 of an array's bytes where the caller knows it already (the
+            reader verified its input with it): used instead of reading the bytes
+            again, for an array that is written as it is (the column's dtype, contiguous).
+        """
         k = None
         for name, a in arrays.items():
             j = self.index[name]
             key, dtype, _, data = self.members[j]
-            buf = np.ascontiguousarray(a, dtype=dtype).tobytes()
-            k = len(buf) // dtype.itemsize if k is None else k
+            buf = np.ascontiguousarray(a, dtype=dtype)  # the array itself where it already is the column
+            k = buf.size if k is None else k
             if self.n + k > self.capacity:
                 raise ValueError(f"more rows than the reserved capacity {self.capacity}")
             self.fh.seek(data + self.n * dtype.itemsize)
-            self.fh.write(buf)
-            self.crc[j] = zlib.crc32(buf, self.crc[j])
+            self.fh.write(buf)  # the array's buffer, no bytes copy
+            known = crcs.get(name) if crcs and buf is a and buf.ndim == 1 else None
+            if known is None:
+                self.crc[j] = zlib.crc32(buf, self.crc[j])
+            else:
+                self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
         self.n += k or 0
 
     def close(self, extra=None) -> None:

@@ -256,7 +256,7 @@ class _Spool:
 
     def append(self, arrays) -> None:
         for name, a in arrays.items():
-            self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]).tobytes())
+            self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]))
         self.n += len(next(iter(arrays.values())))
 
     def replay(self, stream: NpzStream, rows: int = 1 << 16) -> None:
