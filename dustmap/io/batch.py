@@ -62,6 +62,7 @@ class Chunk:
     phi2: np.ndarray
     lines: np.ndarray | None = None  # CSV: physical line numbers of the rows
     extra: dict = field(default_factory=dict)  # optional columns the reader was asked for and found (float64)
+    crcs: dict = field(default_factory=dict)  # name -> CRC-32 of that (read-only) array's bytes, where the reader computed it
 
     def __len__(self) -> int:
         return int(self.m1.size)

@@ -221,7 +221,10 @@ class NpzWriter(_Writer):
             raise BatchInputError(
                 f"the input has more rows than the {self.stream.capacity} counted before the run (is it being written to?)"
             )
-        target.append({c.name: c.values for c in self.spec.columns(chunk, result)})
+        cols = self.spec.columns(chunk, result)
+        # the echoed input: the reader's checksums of those very arrays (npz input), not computed again
+        crcs = {c.name: chunk.crcs[c.name] for c in cols if c.name in chunk.crcs and c.values is getattr(chunk, c.name)}
+        target.append({c.name: c.values for c in cols}, crcs)
 
     def close(self):
         if self.stream is None and self.spool is None:  # no rows: an empty table of the right columns
@@ -254,7 +257,7 @@ class _Spool:
         self.dtypes = dict(layout)
         self.n = 0
 
-    def append(self, arrays) -> None:
+    def append(self, arrays, crcs=None) -> None:
         for name, a in arrays.items():
             self.files[name].write(np.ascontiguousarray(a, dtype=self.dtypes[name]))
         self.n += len(next(iter(arrays.values())))
