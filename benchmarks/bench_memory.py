@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dustmap.io.batch import DEFAULT_CHUNK
+
 from benchmarks.common import REPO, RSS_CLI, RSS_LIB, child_env, make_sample, run_rss
 from benchmarks.context import Context
 
@@ -37,6 +39,7 @@ def run(ctx: Context) -> dict:
     return {
         "n": nm,
         "cli_batch_peak_mib": rss_cli,
+        "cli_chunk_rows": DEFAULT_CHUNK,
         "cli_batch_wall_s": wall_cli,
         "cli_batch_per_second": nm / wall_cli,
         "cli_input_mib": in_size / 2**20,
@@ -46,7 +49,7 @@ def run(ctx: Context) -> dict:
         "library_whole_batch_peak_mib": rss_lib_whole,
         "what": (
             "peak RSS (VmHWM of /proc/self/status, read inside the child at exit) of `dustmap classify --input in.npz --output out.npz` "
-            f"on {nm:.0e} collisions: the .npz input is read member by member in chunks of 100000 rows "
+            f"on {nm:.0e} collisions: the .npz input is read member by member in chunks of {DEFAULT_CHUNK} rows "
             "(dustmap/io/batch.py), each chunk classified and appended to the output columns"
         ),
     }

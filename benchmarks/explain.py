@@ -94,7 +94,7 @@ def _outcome_throughput(res: dict) -> str:
 def _peak_memory_batch(res: dict) -> str:
     m = res["memory"]
     return (
-        f"The CLI batch path holds one chunk of 100000 rows at a time: {m['cli_batch_peak_mib']:.0f} MiB peak for "
+        f"The CLI batch path holds one chunk of {m.get('cli_chunk_rows', 100000)} rows at a time: {m['cli_batch_peak_mib']:.0f} MiB peak for "
         f"{m['n']:.0e} collisions ({m['cli_input_mib']:.0f} MiB input, {m['cli_output_mib']:.0f} MiB output file), against "
         f"{m['cli_single_collision_peak_mib']:.0f} MiB for a single-collision command (the interpreter and imports).  "
         f"A library loop over caller-made chunks of 100000 peaks at {m['library_chunked_peak_mib']:.0f} MiB; one "

@@ -73,7 +73,7 @@ def batch_options(f):
     )(f)
     f = click.option(
         "--chunk-size", type=click.IntRange(min=1), default=None, metavar="N",
-        help="Rows per chunk (memory bound).  [default: 100000]",
+        help="Rows per chunk (memory bound).  [default: 65536]",
     )(f)
     f = click.option(
         "-o", "--output", type=click.Path(dir_okay=False, allow_dash=True), default=None, metavar="FILE",

@@ -42,8 +42,9 @@ __all__ = [
 
 #: Input columns / arrays.
 REQUIRED: tuple[str, ...] = ("m1", "m2", "v", "phi1", "phi2")
-#: Rows per chunk.
-DEFAULT_CHUNK = 100_000
+#: Rows per chunk: one chunk of the library's own loop (:data:`dustmap.model.classify.CHUNK`, whose temporaries
+#: stay in cache); 100 000 rows split into 65 536 + 34 464 and ran a few per cent slower.
+DEFAULT_CHUNK = 1 << 16
 
 
 class BatchInputError(ValueError):
