@@ -8,10 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dustmap.io.batch import DEFAULT_CHUNK
-
 from benchmarks.common import REPO, RSS_CLI, RSS_LIB, child_env, make_sample, run_rss
 from benchmarks.context import Context
+from dustmap.io.batch import DEFAULT_CHUNK
 
 __all__ = ["run"]
 

@@ -1,6 +1,7 @@
 """The .npz batch reader: stored members read in place and checked by CRC-32, compressed ones through zipfile;
 the checksums it hands on make the echoed output columns' CRC-32 without a second pass."""
 
+import io
 import os
 import struct
 import zipfile
@@ -65,6 +66,20 @@ def test_stored_and_compressed_inputs_read_alike(tmp_path, chunk):
             assert all(not c.crcs for c in chunks)
     for k in NAMES:
         assert np.array_equal(got["s"][k], cols[k]) and np.array_equal(got["c"][k], cols[k])
+
+
+def test_an_archive_of_stored_and_compressed_members(tmp_path):
+    cols = sample(2000)
+    path = tmp_path / "mixed.npz"
+    with zipfile.ZipFile(path, "w") as zf:
+        for i, (k, v) in enumerate(cols.items()):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, v)
+            zf.writestr(f"{k}.npy", buf.getvalue(), compress_type=zipfile.ZIP_DEFLATED if i % 2 else zipfile.ZIP_STORED)
+    chunks = list(NpzReader(str(path), 300))
+    assert set(chunks[0].crcs) == {"m1", "v", "phi2"}  # the stored ones
+    for k in NAMES:
+        assert np.array_equal(np.concatenate([getattr(c, k) for c in chunks]), cols[k])
 
 
 def test_npz_output_is_the_same_file_from_stored_and_compressed_input(tmp_path):
