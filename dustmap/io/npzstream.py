@@ -12,10 +12,17 @@ meta), the ZIP headers and the central directory (ZIP64, stored, no
 compression).  Unused capacity is zero padding at the end of a member, which
 ``numpy.load`` never reads.  Readers: ``numpy.load`` / ``zipfile``; the file
 is a valid ZIP for ``unzip -t``.
+
+A chunk of a column that is all zero bytes (an outcome's products of a branch
+that no collision of the chunk takes) is not written into a file that was
+empty at the start: the hole reads as zeros, and its CRC-32 is computed
+without the bytes (:func:`dustmap.io.crc32.zeros`).
 """
 
 from __future__ import annotations
 
+import os
+import stat
 import struct
 import zlib
 
@@ -74,6 +81,21 @@ def _local_header_size(name: bytes) -> int:
     return 30 + len(name) + 20
 
 
+def _empty_regular_file(fh) -> bool:
+    """Whether ``fh`` is an empty regular file (where bytes never written read as zeros; not a device written in place)."""
+    try:
+        st = os.fstat(fh.fileno())
+    except (AttributeError, OSError, ValueError):  # no file descriptor (an in-memory buffer)
+        return False
+    return stat.S_ISREG(st.st_mode) and st.st_size == 0
+
+
+def _all_zero(buf: np.ndarray) -> bool:
+    """Whether every byte of ``buf`` is zero (its first and last bytes decide most chunks without a pass)."""
+    b = buf.reshape(-1).view(np.uint8)
+    return b.size > 0 and not b[0] and not b[-1] and not b.any()
+
+
 class NpzStream:
     """Write named 1-D columns of known dtypes into an ``.npz``, chunk by chunk, in one pass.
 
@@ -107,6 +129,7 @@ class NpzStream:
         # (the usual case: an .npz input has a known length); close() corrects it otherwise
         self.crc = [zlib.crc32(_npy_header(m[1], self.capacity)) for m in self.members]
         self.index = {m[0][:-4].decode(): k for k, m in enumerate(self.members)}
+        self.holes = _empty_regular_file(fh)  # unwritten bytes read as zeros
 
     def append(self, arrays, crcs=None) -> None:
         """Write the next rows of every column (equal lengths).
@@ -128,14 +151,21 @@ class NpzStream:
             k = buf.size if k is None else k
             if self.n + k > self.capacity:
                 raise ValueError(f"more rows than the reserved capacity {self.capacity}")
-            self.fh.seek(data + self.n * dtype.itemsize)
-            self.fh.write(buf)  # the array's buffer, no bytes copy
             known = crcs.get(name) if crcs and buf is a and buf.ndim == 1 else None
-            if known is None:
-                self.crc[j] = zlib.crc32(buf, self.crc[j])
-            else:
-                self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
+            self._write(j, data + self.n * dtype.itemsize, buf, known)
         self.n += k or 0
+
+    def _write(self, j: int, at: int, buf: np.ndarray, known: int | None) -> None:
+        """Write ``buf`` at file position ``at`` into member ``j`` and continue its CRC-32."""
+        if self.holes and _all_zero(buf):  # left a hole: it reads as zeros
+            self.crc[j] = crc32.zeros(self.crc[j], buf.nbytes)
+            return
+        self.fh.seek(at)
+        self.fh.write(buf)  # the array's buffer, no bytes copy
+        if known is None:
+            self.crc[j] = zlib.crc32(buf, self.crc[j])
+        else:
+            self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
 
     def close(self, extra=None) -> None:
         """Write the headers, the ``extra`` members (name -> small array) and the central directory."""

@@ -191,3 +191,23 @@ def test_stream_with_known_checksums_writes_the_same_bytes(tmp_path):
             s.close({})
     assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
     assert zipfile.ZipFile(tmp_path / "b.npz").testzip() is None
+
+
+def test_zero_chunks_are_holes_in_a_new_file_and_written_into_an_old_one(tmp_path):
+    rng = np.random.default_rng(8)
+    x, z, code = rng.random(300_000), np.zeros(300_000), np.zeros(300_000, dtype=np.int8)
+    z[250_000] = -0.0  # a negative zero is not zero bytes: that chunk is written
+    old = tmp_path / "old.npz"
+    old.write_bytes(b"\xff" * 8_000_000)  # a file written in place keeps what was there: no holes
+    for path, mode in ((tmp_path / "new.npz", "wb"), (old, "r+b")):
+        with open(path, mode) as fh:
+            s = NpzStream(fh, [("x", "f8"), ("z", "f8"), ("code", "i1")], x.size)
+            for lo in range(0, x.size, 65536):
+                s.append({"x": x[lo:lo + 65536], "z": z[lo:lo + 65536], "code": code[lo:lo + 65536]})
+            s.close({})
+        assert zipfile.ZipFile(path).testzip() is None
+        with np.load(path) as d:
+            assert np.array_equal(d["x"], x) and np.array_equal(d["z"], z) and np.signbit(d["z"][250_000])
+            assert not d["code"].any()
+    if hasattr(os.stat(old), "st_blocks"):  # the holes take no space where the file system has them
+        assert os.stat(tmp_path / "new.npz").st_blocks * 512 < os.path.getsize(tmp_path / "new.npz") - 1_000_000
