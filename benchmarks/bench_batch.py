@@ -51,6 +51,12 @@ def run(ctx: Context) -> dict:
         src = Path(d) / "in.npz"
         np.savez(src, **dict(zip(("m1", "m2", "v", "phi1", "phi2"), rows)))
         dustmap.classify(*rows, ctx.params)
+        # warm-up of the command too (its modules imported once, as the library's are before it is timed)
+        small = Path(d) / "small.npz"
+        np.savez(small, **dict(zip(("m1", "m2", "v", "phi1", "phi2"), [x[:1000] for x in rows])))
+        for suffix in (".npz", ".csv", ".jsonl"):
+            _cli(["classify", "--input", str(small), "-o", os.path.join(d, "warm" + suffix), "-q"])
+        _cli(["outcome", "--input", str(small), "-o", os.path.join(d, "warm.npz"), "-q"])
         lib = min(_timed(lambda: dustmap.classify(*rows, ctx.params)) for _ in range(reps))
         out = {"n": n, "library_s": lib, "formats": {}}
         for name, (suffix, extra) in FORMATS.items():
