@@ -1,49 +1,52 @@
-"""The compiled pass of :class:`dustmap.Pairs` (``dustmap[fast]``): comparisons and look-ups only, exact by construction.
+"""The compiled pass of :class:`dustmap.Pairs` (``dustmap[fast]``): comparisons and bitwise operations only, exact by construction.
 
-:meth:`dustmap.Pairs.classify` counts, for every pair, its velocity
-breakpoints at or below v and looks up the outcome of that interval
-(:class:`~dustmap.model.pairs._BreakpointTable`).  ``pairs_pass``
-(:data:`~dustmap.model.kernel_template.PAIRS_PASS`, compiled with the kernel)
-does the same in one loop: the same ``v >= breakpoint`` comparisons, the same
-tables.  For the pairs whose outcome depends on the Exp 18 polygon it counts
-the polygon edges crossed above log10 v exactly as
-:func:`~dustmap.model.polygon.exp18_count` does -- numpy computes log10 v, the
-pass only compares it with each pair's stored crossings -- and picks the
-outcome tabulated for inside, below or outside.  So every output is the numpy
-pass's, bit for bit (tests/model/test_kernel.py).
+``pairs_pass`` (:data:`~dustmap.model.kernel_template.PAIRS_PASS`, compiled
+with the kernel) does what the numpy pass (:mod:`dustmap.model.pairs_pass`)
+does, in one loop per block of pairs: copy and check the velocities, start
+the packed outputs from the lowest interval's, XOR in the breakpoint rows
+whose ``v >= bp[r]`` holds (:class:`~dustmap.model.pairs_table.PairTable`)
+and unpack them.  ``pairs_bands`` finds the polygon pairs whose velocity lies
+in a crossing's guard band; numpy gives them their outcome from log10 v
+(:meth:`~dustmap.model.pairs_table.Polygon.exact`, as the numpy pass does).
+``pairs_prob`` sets the probabilities where ``alt_label`` is set.  So every
+output is the numpy pass's, bit for bit (tests/model/test_kernel.py).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .classify import VELOCITY_LIMITS
+from .pairs_pass import fix_bands
+
 __all__ = ["classify_pairs"]
 
 
 def _arrays(table) -> dict:
-    """The polygon pairs of ``table`` in the pass's layout: slot per pair, crossings (edges, pairs), codes."""
-    n = table.n
-    slot = np.full(n, -1, dtype=np.int32)
-    if len(table.flags) != 1:  # none, or several tables with polygon pairs: numpy counts them (not the case today)
-        return {"slot": slot, "f": np.zeros(0, dtype=np.intp), "spans": np.zeros((0, 0), dtype=bool), "xc": np.zeros((0, 0)),
-                "fcodes": np.zeros(0, dtype=np.int8), "numpy_flags": table.flags}  # fmt: skip
-    f, codes, _, c = table.flags[0]
-    slot[f] = np.arange(f.size, dtype=np.int32)
-    edges = c.exp18_edges
-    spans = np.array([np.broadcast_to(sp, f.shape) for sp, _ in edges], dtype=bool).reshape(len(edges), f.size)
-    xc = np.array([np.broadcast_to(x, f.shape) for _, x in edges], dtype=float).reshape(len(edges), f.size)
-    return {"slot": slot, "f": f, "spans": spans, "xc": xc, "fcodes": codes.astype(np.int8), "numpy_flags": []}
+    """The subsets of ``table`` in the passes' layout (empty arrays if there are no polygon pairs)."""
+    poly = table.polygon
+    a = {"pidx": table.pidx.astype(np.int64)}
+    if poly is None:
+        return a | {"f": np.zeros(0, dtype=np.int64), "lo": np.zeros((0, 0)), "hi": np.zeros((0, 0)), "found": np.zeros(0, dtype=np.int64)}
+    return a | {"f": poly.f.astype(np.int64), "lo": poly.lo, "hi": poly.hi, "found": np.empty(poly.f.size, dtype=np.int64)}
 
 
-def classify_pairs(table, v, label, alt, prob, growth, alt_growth) -> list:
-    """Fill the flat outputs for the flat velocities ``v`` with the compiled pass; returns the polygon
-    groups still to be done by numpy (``_BreakpointTable._flag_pairs``), normally none."""
+def classify_pairs(table, v, vout, outs, prob) -> bool:
+    """Fill the flat outputs (``outs``: label, alt_label, growth, alt_growth; ``prob``; ``vout``) for the
+    flat velocities ``v`` (None: ``vout`` holds them) with the compiled passes; False for a velocity
+    outside :data:`~dustmap.model.classify.VELOCITY_LIMITS` or NaN (the outputs then partly written)."""
     from .kernel import load
 
     if table.compiled is None:
         table.compiled = _arrays(table)
-    a = table.compiled
-    lv = np.log10(v[a["f"]])  # numpy's log10, as exp18_count's caller computes it
-    luts = table.luts
-    load().pairs_pass(v, table.bp, table.codes, *luts, table.prob, a["slot"], lv, a["spans"], a["xc"], a["fcodes"], label, alt, growth, alt_growth, prob)
-    return a["numpy_flags"]
+    a, module = table.compiled, load()
+    if v is not None and not v.flags.writeable:  # the compiled signatures take writeable arrays
+        np.copyto(vout, v)
+        v = None
+    if not module.pairs_pass(vout if v is None else v, vout, table.bp, table.p0, table.x, *outs, prob, *VELOCITY_LIMITS):
+        return False
+    nb = module.pairs_bands(vout, a["f"], a["lo"], a["hi"], a["found"])
+    if nb:  # a velocity within a relative 1e-9 of a polygon crossing: the count from numpy's log10 v
+        fix_bands(table.polygon, vout, outs, a["found"][:nb].astype(np.intp))
+    module.pairs_prob(a["pidx"], table.pval, outs[1], prob)
+    return True

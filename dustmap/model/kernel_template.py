@@ -158,42 +158,68 @@ for e in range(edges.shape[1]):  # edges outside, collisions inside: the inner l
 #: The polygon flags from the crossings, as :class:`~dustmap.model.panels.PanelInputs` defines them.
 FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossing[i] > 0) & (crossing[i] % 2 == 0)"}
 
-#: The pass of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`): per pair, the
-#: number of its breakpoints at or below v selects the outcome of that interval; for a polygon pair
-#: (slot >= 0) the crossings above log10 v select inside (odd), below (even, > 0) or outside.
-_PAIRS_PASS = '''
+#: The passes of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`).  ``pairs_pass``:
+#: per block of pairs, copy and check v, start the two packed output bytes from ``p0``, XOR in ``x[r]``
+#: where ``v >= bp[r]`` (:class:`~dustmap.model.pairs_table.PairTable`) and unpack them (each code + 1 in
+#: a nibble); the loops over the pairs vectorize.  ``pairs_bands``: the polygon pairs with a velocity in a
+#: crossing's guard band (numpy finishes them).  ``pairs_prob``: p_label where alt_label is set.
+PAIRS_PASS = """
 @njit(
-    "void(float64[::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1], int32[::1],"
-    " float64[::1], boolean[:, ::1], float64[:, ::1], int8[::1], int8[::1], int8[::1], int8[::1], int8[::1], float64[::1])",
+    "boolean(float64[::1], float64[::1], float64[:, ::1], uint8[:, ::1], uint8[:, :, ::1], int8[::1], int8[::1], int8[::1],"
+    " int8[::1], float64[::1], float64, float64)",
     error_model="numpy",
     cache=True,
 )
-def pairs_pass(v, bp, codes, lut_l, lut_a, lut_g, lut_ag, pr, slot, lv, spans, xc, fcodes, label_o, alt_o, growth_o, altg_o, prob_o):
-    """Pairs.classify: the outcome of each pair's velocity interval (see dustmap.model.kernel_pairs)."""
+def pairs_pass(v, vout, bp, p0, x, label_o, alt_o, growth_o, altg_o, prob_o, vlo, vhi):
+    \"\"\"Pairs.classify: v copied and checked (False if one is out of [vlo, vhi] or NaN), outputs of each pair's interval.\"\"\"
+    n = vout.size
     k = bp.shape[0]
-    state = np.zeros(lv.size, dtype=np.int64)
-    for e in range(spans.shape[0]):  # polygon pairs: edges crossed above log10 v
-        for s in range(lv.size):
-            state[s] += spans[e, s] & (xc[e, s] > lv[s])
-    for s in range(lv.size):  # inside (odd), below (even, > 0), outside
-        state[s] = 1 if state[s] % 2 == 1 else 2 if state[s] > 0 else 0
-    for i in range(v.size):
-        vi = v[i]
-        j = 0
-{UNROLLED}
-        for r in range(6, k):
-            j += vi >= bp[r, i]
-        s = slot[i]
-        if s < 0:
-            c = np.uint8(codes[i * (k + 1) + j])
-        else:
-            c = np.uint8(fcodes[(s * 3 + state[s]) * (k + 1) + j])
-        a = lut_a[c]
-        label_o[i] = lut_l[c]
-        alt_o[i] = a
-        growth_o[i] = lut_g[c]
-        altg_o[i] = lut_ag[c]
-        prob_o[i] = pr[i] if a >= 0 else 1.0
-'''
-# the first six breakpoint comparisons written out (a loop of unknown, small length would be vectorized badly)
-PAIRS_PASS = _PAIRS_PASS.replace("{UNROLLED}", "\n".join(f"        if k > {r}:\n            j += vi >= bp[{r}, i]" for r in range(6)))
+    bad = 0
+    acc0 = np.empty(2048, dtype=np.uint8)
+    acc1 = np.empty(2048, dtype=np.uint8)
+    for s in range(0, n, 2048):
+        e = min(s + 2048, n)
+        for i in range(s, e):
+            vi = v[i]
+            bad += not ((vi >= vlo) & (vi <= vhi))
+            vout[i] = vi
+            acc0[i - s] = p0[0, i]
+            acc1[i - s] = p0[1, i]
+            prob_o[i] = 1.0
+        for r in range(k):
+            for i in range(s, e):
+                m = np.uint8(0) - np.uint8(vout[i] >= bp[r, i])
+                acc0[i - s] ^= m & x[r, 0, i]
+                acc1[i - s] ^= m & x[r, 1, i]
+        for i in range(s, e):
+            a = acc0[i - s]
+            g = acc1[i - s]
+            label_o[i] = np.int8((a >> 4) - 1)
+            alt_o[i] = np.int8((a & 15) - 1)
+            growth_o[i] = np.int8((g >> 4) - 1)
+            altg_o[i] = np.int8((g & 15) - 1)
+    return bad == 0
+
+
+@njit("int64(float64[::1], int64[::1], float64[:, ::1], float64[:, ::1], int64[::1])", error_model="numpy", cache=True)
+def pairs_bands(vout, f, lo, hi, found):
+    \"\"\"Pairs.classify: the positions (in f) of the polygon pairs whose v lies in a crossing's guard band.\"\"\"
+    nf = 0
+    for s in range(f.size):
+        vi = vout[f[s]]
+        inband = False
+        for e in range(lo.shape[0]):
+            inband |= (vi >= lo[e, s]) != (vi >= hi[e, s])
+        if inband:
+            found[nf] = s
+            nf += 1
+    return nf
+
+
+@njit("void(int64[::1], float64[::1], int8[::1], float64[::1])", error_model="numpy", cache=True)
+def pairs_prob(pidx, pval, alt_o, prob_o):
+    \"\"\"Pairs.classify after the outputs: the pairs' probability where alt_label is set.\"\"\"
+    for t in range(pidx.size):
+        i = pidx[t]
+        prob_o[i] = pval[t] if alt_o[i] >= 0 else 1.0
+"""

@@ -1,0 +1,162 @@
+"""The numpy pass of :meth:`dustmap.Pairs.classify`: comparisons and bitwise operations on the prepared tables.
+
+The pairs are done in chunks that stay in cache (:data:`CHUNK`).  For each
+chunk, :func:`main_pass`
+
+1. copies the velocities into the result's ``v`` and checks them (two
+   reductions of the chunk);
+2. starts the two packed output bytes from the lowest interval's (``p0``)
+   and, per breakpoint row r, XORs in ``x[r]`` where ``v >= bp[r]``:
+   ``-(v >= bp)`` as a byte is 0 or all ones, so ``out ^= mask & x[r]`` is
+   branch-free (:class:`~dustmap.model.pairs_table.PairTable` explains why
+   that is the interval's outcome).  A row that few pairs fill
+   (:data:`SPARSE`) is done on those pairs only;
+3. for the pairs whose outcome depends on the Exp 18 polygon, checks that no
+   velocity lies in a crossing's guard band, and takes the outcome of those
+   that do from numpy's log10 v (:meth:`~dustmap.model.pairs_table.Polygon.exact`);
+4. unpacks the four int8 outputs (:func:`~dustmap.model.pairs_table.unpack`);
+5. sets ``p_label`` to 1, or the pair's probability where its ``alt_label``
+   is set (as classify).
+
+Comparisons, XORs and copies only: every output is the table's, bit for bit.
+The subsets of steps 2, 3 and 5 are indexed within the chunk, so that their
+gathers and scatters hit the cache (:class:`ChunkPlan`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .classify import VELOCITY_LIMITS
+from .pairs_table import unpack
+
+__all__ = ["CHUNK", "SPARSE", "ChunkPlan", "main_pass", "fix_bands"]
+
+#: Pairs per chunk: the chunk's velocities, breakpoint rows and outputs stay in L2 while each
+#: numpy call still amortizes its ~1 us overhead.
+CHUNK = 1 << 16
+
+#: A breakpoint row filled (finite) for fewer than this share of the pairs is done on those pairs only.
+SPARSE = 0.2
+
+_VLO, _VHI = VELOCITY_LIMITS
+
+
+class _Subset:
+    """Indices ``idx`` (ascending) of some pairs: ``start[c]:start[c + 1]`` are the ones in chunk c,
+    ``local`` their indices within it (``local2``: within both rows of the work buffer, flat)."""
+
+    def __init__(self, idx, n, chunk):
+        self.idx = idx
+        self.start = np.searchsorted(idx, np.arange(0, n + chunk, chunk)).tolist()
+        self.local = (idx % chunk).astype(np.intp)
+        self.local2 = np.stack([self.local, self.local + min(n, chunk)])  # both rows of the work buffer, flat
+
+
+class ChunkPlan:
+    """How :func:`main_pass` splits a :class:`~dustmap.model.pairs_table.PairTable` into chunks.
+
+    Attributes
+    ----------
+    dense : list of int
+        The breakpoint rows done on whole chunks.
+    sparse : list of (_Subset, bp, x)
+        The other rows: their pairs, breakpoints and XOR bytes (2, size).
+    polygon, prob : _Subset or None
+        The polygon pairs and the pairs with a probability.
+    """
+
+    def __init__(self, table, chunk):
+        n = table.n
+        self.chunk = chunk
+        filled = np.isfinite(table.bp).sum(axis=1)
+        self.dense = [r for r in range(table.k) if filled[r] >= SPARSE * n]
+        self.sparse = []
+        for r in range(table.k):
+            if r not in self.dense and filled[r]:
+                idx = np.flatnonzero(np.isfinite(table.bp[r]))
+                self.sparse.append((_Subset(idx, n, chunk), table.bp[r, idx], np.ascontiguousarray(table.x[r][:, idx])))
+        self.polygon = None if table.polygon is None else _Subset(table.polygon.f, n, chunk)
+        self.prob = _Subset(table.pidx, n, chunk) if table.pidx.size else None
+
+
+def main_pass(table, v, vout, outs, prob) -> bool:
+    """Fill the flat outputs ``outs`` (label, alt_label, growth, alt_growth), ``prob`` and ``vout``.
+
+    ``v``: the flat velocities, or None if ``vout`` already holds them.
+    Returns False (having stopped) at the first chunk with a velocity outside
+    :data:`~dustmap.model.classify.VELOCITY_LIMITS` or NaN; the outputs are
+    then partly written.
+    """
+    plan = table.plan
+    if plan is None or plan.chunk != CHUNK:
+        plan = table.plan = ChunkPlan(table, CHUNK)
+    n = table.n
+    size = min(n, CHUNK)
+    mask, work = np.empty(size, dtype=bool), np.empty((2, 2, size), dtype=np.uint8)
+    flat = work[0].reshape(-1)  # the two output bytes of the chunk, row after row
+    for c, s in enumerate(range(0, n, CHUNK)):
+        e = min(s + CHUNK, n)
+        m = e - s
+        vv = vout[s:e]
+        if v is not None:
+            np.copyto(vv, v[s:e])
+        if not (_VLO <= vv.min() and vv.max() <= _VHI):  # NaN fails both
+            return False
+        acc, tmp, mk = work[0, :, :m], work[1, :, :m], mask[:m]
+        ng = mk.view(np.uint8)
+        np.copyto(acc, table.p0[:, s:e])
+        for r in plan.dense:  # the outputs of interval j: p0 ^ x[0] ^ ... ^ x[j-1]
+            np.greater_equal(vv, table.bp[r, s:e], out=mk)
+            np.negative(ng, out=ng)  # 0 or 255 (all bits)
+            np.bitwise_and(ng, table.x[r, :, s:e], out=tmp)
+            np.bitwise_xor(acc, tmp, out=acc)
+        for sub, bp, x in plan.sparse:
+            _sparse_row(sub, c, bp, x, vv, flat)
+        if plan.polygon is not None:
+            _bands(table.polygon, plan.polygon, c, vv, acc)
+        unpack(acc, [o[s:e] for o in outs])
+        pc = prob[s:e]
+        pc.fill(1.0)
+        if plan.prob is not None:
+            _probability(plan.prob, c, table.pval, outs[1][s:e], pc)
+    return True
+
+
+def _sparse_row(sub, c, bp, x, vv, flat) -> None:
+    """One breakpoint row on the pairs of chunk ``c`` that fill it: XOR in ``x`` where ``v >= bp``."""
+    a, b = sub.start[c], sub.start[c + 1]
+    if a < b:
+        hit = np.flatnonzero(vv.take(sub.local[a:b]) >= bp[a:b])
+        if hit.size:
+            at = sub.local2[:, a:b][:, hit]
+            flat[at] ^= x[:, a:b][:, hit]
+
+
+def _bands(poly, sub, c, vv, acc) -> None:
+    """The chunk's polygon pairs with a velocity in a crossing's guard band: their outcome from log10 v."""
+    a, b = sub.start[c], sub.start[c + 1]
+    if a < b:
+        vf = vv.take(sub.local[a:b])
+        inband = (vf >= poly.lo[:, a:b]) != (vf >= poly.hi[:, a:b])
+        if inband.any():
+            sel = a + np.flatnonzero(inband.any(axis=0))
+            acc[:, sub.local[sel]] = poly.exact(sel, vv.take(sub.local[sel]))
+
+
+def fix_bands(poly, vout, outs, sel) -> None:
+    """The int8 outputs of the polygon pairs ``sel`` (positions in ``poly.f``, velocities in a guard band)
+    from numpy's log10 v, after the compiled pass."""
+    got = [np.empty(sel.size, dtype=np.int8) for _ in outs]
+    unpack(poly.exact(sel, vout.take(poly.f[sel])), got)
+    for o, g in zip(outs, got):
+        o[poly.f[sel]] = g
+
+
+def _probability(sub, c, pval, alt, pc) -> None:
+    """``p_label`` of the chunk's pairs with a probability: theirs where ``alt_label`` is set (else the 1 of the fill)."""
+    a, b = sub.start[c], sub.start[c + 1]
+    if a < b:
+        loc = sub.local[a:b]
+        hit = np.flatnonzero(alt.take(loc) >= 0)
+        pc[loc[hit]] = pval[a:b][hit]
