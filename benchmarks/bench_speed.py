@@ -112,7 +112,7 @@ def run_pairs(ctx: Context) -> dict:
         "per_pair_s": t,
         "ratio": t["pairs"] / t["classify"],
         "breakpoints_max": int(pairs._table.k),
-        "polygon_pairs": int(sum(f[0].size for f in pairs._table.flags)),
+        "polygon_pairs": int(0 if pairs._table.polygon is None else pairs._table.polygon.f.size),
         "dustpy": {"pairs": int(dm1.size), "steps": steps, "ns_per_pair_step": t_d["dustpy"] * 1e9,
                    "classify_ns_per_pair_step": t_d["dustpy_classify"] * 1e9, "ratio": t_d["dustpy"] / t_d["dustpy_classify"]},
     }  # fmt: skip

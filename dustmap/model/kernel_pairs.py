@@ -2,11 +2,16 @@
 
 ``pairs_pass`` (:data:`~dustmap.model.kernel_template.PAIRS_PASS`, compiled
 with the kernel) does what the numpy pass (:mod:`dustmap.model.pairs_pass`)
-does, in one loop per block of pairs: copy and check the velocities, start
-the packed outputs from the lowest interval's, XOR in the breakpoint rows
-whose ``v >= bp[r]`` holds (:class:`~dustmap.model.pairs_table.PairTable`)
-and unpack them.  ``pairs_bands`` finds the polygon pairs whose velocity lies
-in a crossing's guard band; numpy gives them their outcome from log10 v
+does, in one loop per block of pairs: check the velocities, start the packed
+outputs from the lowest interval's, XOR in the breakpoint rows whose
+``v >= bp[r]`` holds (:class:`~dustmap.model.pairs_table.PairTable`) and
+unpack them.  It reads the breakpoints as float32 (half the bytes: the pass
+is bound by memory traffic), which decides ``v >= bp`` exactly unless v and
+bp round to the same or to neighbouring float32s; such a pair (v within
+~1e-7 of a breakpoint) is redone with the float64 breakpoints.  Every
+polygon crossing is kept among the breakpoints, and its guard band (a
+relative 1e-9) lies inside that zone, so the polygon pairs redone are the
+only ones whose count numpy may have to take from log10 v
 (:meth:`~dustmap.model.pairs_table.Polygon.exact`, as the numpy pass does).
 ``pairs_prob`` sets the probabilities where ``alt_label`` is set.  So every
 output is the numpy pass's, bit for bit (tests/model/test_kernel.py).
@@ -23,12 +28,10 @@ __all__ = ["classify_pairs"]
 
 
 def _arrays(table) -> dict:
-    """The subsets of ``table`` in the passes' layout (empty arrays if there are no polygon pairs)."""
-    poly = table.polygon
-    a = {"pidx": table.pidx.astype(np.int64)}
-    if poly is None:
-        return a | {"f": np.zeros(0, dtype=np.int64), "lo": np.zeros((0, 0)), "hi": np.zeros((0, 0)), "found": np.zeros(0, dtype=np.int64)}
-    return a | {"f": poly.f.astype(np.int64), "lo": poly.lo, "hi": poly.hi, "found": np.empty(poly.f.size, dtype=np.int64)}
+    """The arrays of the compiled passes: the breakpoints' float32 bits, index arrays as int64."""
+    with np.errstate(over="ignore"):  # beyond float32's range: inf, still ordered
+        bpi = table.bp.astype(np.float32).view(np.int32)
+    return {"bpi": bpi, "pidx": table.pidx.astype(np.int64), "found": np.empty(table.n, dtype=np.int64)}
 
 
 def classify_pairs(table, v, vout, outs, prob) -> bool:
@@ -40,13 +43,18 @@ def classify_pairs(table, v, vout, outs, prob) -> bool:
     if table.compiled is None:
         table.compiled = _arrays(table)
     a, module = table.compiled, load()
-    if v is not None and not v.flags.writeable:  # the compiled signatures take writeable arrays
+    if v is not None:
         np.copyto(vout, v)
-        v = None
-    if not module.pairs_pass(vout if v is None else v, vout, table.bp, table.p0, table.x, *outs, prob, *VELOCITY_LIMITS):
+    prob.fill(1.0)
+    nf = module.pairs_pass(vout, a["bpi"], table.bp, table.p0, table.x, *outs, *VELOCITY_LIMITS, a["found"])
+    if nf < 0:
         return False
-    nb = module.pairs_bands(vout, a["f"], a["lo"], a["hi"], a["found"])
-    if nb:  # a velocity within a relative 1e-9 of a polygon crossing: the count from numpy's log10 v
-        fix_bands(table.polygon, vout, outs, a["found"][:nb].astype(np.intp))
+    if nf and table.polygon is not None:  # near a breakpoint: in a crossing's guard band, the count from log10 v
+        poly = table.polygon
+        at = np.searchsorted(poly.f, a["found"][:nf])
+        hit = at < poly.f.size
+        hit[hit] = poly.f[at[hit]] == a["found"][:nf][hit]
+        if hit.any():
+            fix_bands(poly, vout, outs, at[hit])
     module.pairs_prob(a["pidx"], table.pval, outs[1], prob)
     return True

@@ -158,68 +158,85 @@ for e in range(edges.shape[1]):  # edges outside, collisions inside: the inner l
 #: The polygon flags from the crossings, as :class:`~dustmap.model.panels.PanelInputs` defines them.
 FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossing[i] > 0) & (crossing[i] % 2 == 0)"}
 
-#: The passes of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`).  ``pairs_pass``:
-#: per block of pairs, copy and check v, start the two packed output bytes from ``p0``, XOR in ``x[r]``
-#: where ``v >= bp[r]`` (:class:`~dustmap.model.pairs_table.PairTable`) and unpack them (each code + 1 in
-#: a nibble); the loops over the pairs vectorize.  ``pairs_bands``: the polygon pairs with a velocity in a
-#: crossing's guard band (numpy finishes them).  ``pairs_prob``: p_label where alt_label is set.
+#: The passes of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`).  ``pairs_pass``,
+#: per block of pairs: check v, start the two packed output bytes from ``p0``, XOR in ``x[r]`` where
+#: ``v >= bp[r]`` (:class:`~dustmap.model.pairs_table.PairTable`) and unpack them (each code + 1 in a
+#: nibble).  It compares float32 bits: ``bpi`` holds those of float32(bp) (rounded to nearest), and as
+#: rounding is monotone, bits(float32(v)) - bpi >= 2 means v > bp and <= -2 means v < bp.  A pair with a
+#: difference of -1, 0 or 1 in some row (v within ~1e-7 of a breakpoint) is redone with the float64
+#: breakpoints and returned in ``found`` (numpy finishes those of the polygon: a crossing's guard band,
+#: a relative 1e-9, lies inside that zone).  The loops over the pairs vectorize.  ``pairs_prob``: p_label
+#: where alt_label is set.
 PAIRS_PASS = """
 @njit(
-    "boolean(float64[::1], float64[::1], float64[:, ::1], uint8[:, ::1], uint8[:, :, ::1], int8[::1], int8[::1], int8[::1],"
-    " int8[::1], float64[::1], float64, float64)",
+    "int64(float64[::1], int32[:, ::1], float64[:, ::1], uint8[:, ::1], uint8[:, :, ::1], int8[::1], int8[::1], int8[::1],"
+    " int8[::1], float64, float64, int64[::1])",
     error_model="numpy",
     cache=True,
 )
-def pairs_pass(v, vout, bp, p0, x, label_o, alt_o, growth_o, altg_o, prob_o, vlo, vhi):
-    \"\"\"Pairs.classify: v copied and checked (False if one is out of [vlo, vhi] or NaN), outputs of each pair's interval.\"\"\"
-    n = vout.size
+def pairs_pass(v, bpi, bp, p0, x, label_o, alt_o, growth_o, altg_o, vlo, vhi, found):
+    \"\"\"Pairs.classify: outputs of each pair's interval; the number of pairs redone in float64 (in found), -1 for a bad v.\"\"\"
+    n = v.size
     k = bp.shape[0]
     bad = 0
-    acc0 = np.empty(2048, dtype=np.uint8)
-    acc1 = np.empty(2048, dtype=np.uint8)
-    for s in range(0, n, 2048):
-        e = min(s + 2048, n)
-        for i in range(s, e):
-            vi = v[i]
-            bad += not ((vi >= vlo) & (vi <= vhi))
-            vout[i] = vi
-            acc0[i - s] = p0[0, i]
-            acc1[i - s] = p0[1, i]
-            prob_o[i] = 1.0
-        for r in range(k):
-            for i in range(s, e):
-                m = np.uint8(0) - np.uint8(vout[i] >= bp[r, i])
-                acc0[i - s] ^= m & x[r, 0, i]
-                acc1[i - s] ^= m & x[r, 1, i]
-        for i in range(s, e):
-            a = acc0[i - s]
-            g = acc1[i - s]
-            label_o[i] = np.int8((a >> 4) - 1)
-            alt_o[i] = np.int8((a & 15) - 1)
-            growth_o[i] = np.int8((g >> 4) - 1)
-            altg_o[i] = np.int8((g & 15) - 1)
-    return bad == 0
-
-
-@njit("int64(float64[::1], int64[::1], float64[:, ::1], float64[:, ::1], int64[::1])", error_model="numpy", cache=True)
-def pairs_bands(vout, f, lo, hi, found):
-    \"\"\"Pairs.classify: the positions (in f) of the polygon pairs whose v lies in a crossing's guard band.\"\"\"
     nf = 0
-    for s in range(f.size):
-        vi = vout[f[s]]
-        inband = False
-        for e in range(lo.shape[0]):
-            inband |= (vi >= lo[e, s]) != (vi >= hi[e, s])
-        if inband:
-            found[nf] = s
-            nf += 1
-    return nf
+    acc0 = np.empty(1024, dtype=np.uint8)
+    acc1 = np.empty(1024, dtype=np.uint8)
+    near = np.empty(1024, dtype=np.uint8)
+    v32 = np.empty(1024, dtype=np.float32)
+    v32i = v32.view(np.int32)
+    for s in range(0, n, 1024):
+        e = min(s + 1024, n)
+        m = e - s
+        vs, a0, a1 = v[s:e], p0[0, s:e], p0[1, s:e]
+        for i in range(m):
+            vi = vs[i]
+            bad += (vi < vlo) | (vi > vhi) | (vi != vi)
+            v32[i] = np.float32(vi)
+            acc0[i] = a0[i]
+            acc1[i] = a1[i]
+            near[i] = 0
+        for r in range(k):
+            b, x0, x1 = bpi[r, s:e], x[r, 0, s:e], x[r, 1, s:e]
+            for i in range(m):
+                d = np.int64(v32i[i]) - np.int64(b[i])
+                near[i] |= np.uint8((d >= -1) & (d <= 1))
+                mask = np.uint8(0) - np.uint8(d >= 0)
+                acc0[i] ^= mask & x0[i]
+                acc1[i] ^= mask & x1[i]
+        some = 0
+        for i in range(m):
+            some |= near[i]
+        if some:  # rare: v within ~1e-7 of a breakpoint
+            for i in range(m):
+                if near[i]:
+                    g = s + i
+                    a = p0[0, g]
+                    c = p0[1, g]
+                    for r in range(k):
+                        if v[g] >= bp[r, g]:
+                            a ^= x[r, 0, g]
+                            c ^= x[r, 1, g]
+                    acc0[i] = a
+                    acc1[i] = c
+                    found[nf] = g
+                    nf += 1
+        lab, alt, gro, ago = label_o[s:e], alt_o[s:e], growth_o[s:e], altg_o[s:e]
+        for i in range(m):
+            a = acc0[i]
+            c = acc1[i]
+            lab[i] = np.int8(np.int16(a >> 4) - 1)
+            alt[i] = np.int8(np.int16(a & 15) - 1)
+            gro[i] = np.int8(np.int16(c >> 4) - 1)
+            ago[i] = np.int8(np.int16(c & 15) - 1)
+    return nf if bad == 0 else -1
 
 
 @njit("void(int64[::1], float64[::1], int8[::1], float64[::1])", error_model="numpy", cache=True)
 def pairs_prob(pidx, pval, alt_o, prob_o):
-    \"\"\"Pairs.classify after the outputs: the pairs' probability where alt_label is set.\"\"\"
+    \"\"\"Pairs.classify after the outputs (p_label filled with 1): the pairs' probability where alt_label is set.\"\"\"
     for t in range(pidx.size):
         i = pidx[t]
-        prob_o[i] = pval[t] if alt_o[i] >= 0 else 1.0
+        if alt_o[i] >= 0:
+            prob_o[i] = pval[t]
 """

@@ -37,7 +37,7 @@ __all__ = ["CHUNK", "SPARSE", "ChunkPlan", "main_pass", "fix_bands"]
 CHUNK = 1 << 16
 
 #: A breakpoint row filled (finite) for fewer than this share of the pairs is done on those pairs only.
-SPARSE = 0.2
+SPARSE = 0.05
 
 _VLO, _VHI = VELOCITY_LIMITS
 
@@ -95,6 +95,7 @@ def main_pass(table, v, vout, outs, prob) -> bool:
     size = min(n, CHUNK)
     mask, work = np.empty(size, dtype=bool), np.empty((2, 2, size), dtype=np.uint8)
     flat = work[0].reshape(-1)  # the two output bytes of the chunk, row after row
+    prob.fill(1.0)  # one pass over the whole array (the chunks' probabilities are written below)
     for c, s in enumerate(range(0, n, CHUNK)):
         e = min(s + CHUNK, n)
         m = e - s
@@ -105,19 +106,21 @@ def main_pass(table, v, vout, outs, prob) -> bool:
             return False
         acc, tmp, mk = work[0, :, :m], work[1, :, :m], mask[:m]
         ng = mk.view(np.uint8)
-        np.copyto(acc, table.p0[:, s:e])
+        start = table.p0[:, s:e]
         for r in plan.dense:  # the outputs of interval j: p0 ^ x[0] ^ ... ^ x[j-1]
             np.greater_equal(vv, table.bp[r, s:e], out=mk)
             np.negative(ng, out=ng)  # 0 or 255 (all bits)
             np.bitwise_and(ng, table.x[r, :, s:e], out=tmp)
-            np.bitwise_xor(acc, tmp, out=acc)
+            np.bitwise_xor(start, tmp, out=acc)
+            start = acc
+        if start is not acc:
+            np.copyto(acc, start)
         for sub, bp, x in plan.sparse:
             _sparse_row(sub, c, bp, x, vv, flat)
         if plan.polygon is not None:
             _bands(table.polygon, plan.polygon, c, vv, acc)
         unpack(acc, [o[s:e] for o in outs])
         pc = prob[s:e]
-        pc.fill(1.0)
         if plan.prob is not None:
             _probability(plan.prob, c, table.pval, outs[1][s:e], pc)
     return True

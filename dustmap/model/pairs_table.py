@@ -221,12 +221,13 @@ class PairTable:
             return (*_merge(bp, codes[0]), prob, None)
         xc = np.array([np.where(np.broadcast_to(sp, (n,))[sel], np.broadcast_to(x, (n,))[sel], -np.inf) for sp, x in c.exp18_edges])
         xc = xc.reshape(-1, sel.size)
-        cb, ccodes = _with_crossings(bp[:, sel], codes[:, sel], xc)
+        cb, ccodes, crossing = _with_crossings(bp[:, sel], codes[:, sel], xc)
         e = cb.shape[0] - bp.shape[0]
         allbp = np.concatenate([bp, np.full((e, n), np.inf)])
         allcodes = np.concatenate([codes[0], np.repeat(codes[0][:, -1:], e, axis=1)], axis=1)
-        allbp[:, sel], allcodes[sel] = cb, ccodes
-        return (*_merge(allbp, allcodes), prob, (sel, xc, bp[:, sel], codes[:, sel]))
+        keep = np.zeros(allbp.shape, dtype=bool)
+        allbp[:, sel], allcodes[sel], keep[:, sel] = cb, ccodes, crossing
+        return (*_merge(allbp, allcodes, keep), prob, (sel, xc, bp[:, sel], codes[:, sel]))
 
     def _codes(self, panel, code, c, bp, flags, combos):
         """Combo codes (states, n, K + 1) of each interval in each polygon flag state, and the pair probability."""
@@ -259,7 +260,8 @@ def _sometimes_alt(p0, x, bp) -> np.ndarray:
 
 
 def _with_crossings(bp, codes, xc):
-    """Breakpoints (K + E, m) and codes (m, K + E + 1) of polygon pairs with their crossings b = 10^xc added.
+    """Breakpoints (K + E, m) and codes (m, K + E + 1) of polygon pairs with their crossings b = 10^xc added,
+    and where the crossings are among the breakpoints (K + E, m).
 
     On the interval starting at velocity s, j = #(bp <= s) and the count of
     crossings above is #(b > s); its code is the one of j in the flag state of
@@ -267,13 +269,15 @@ def _with_crossings(bp, codes, xc):
     """
     m = bp.shape[1]
     b = np.where(np.isfinite(xc), np.power(10.0, xc), np.inf)  # an edge that does not span the mass line: none
-    allbp = np.sort(np.concatenate([bp, b]), axis=0)
+    both = np.concatenate([bp, b])
+    order = np.argsort(both, axis=0, kind="stable")
+    allbp = np.take_along_axis(both, order, axis=0)
+    crossing = (order >= bp.shape[0]) & np.isfinite(allbp)
     starts = np.concatenate([np.full((1, m), -np.inf), allbp])  # each interval's lowest velocity
     j = (bp[None, :, :] <= starts[:, None, :]).sum(axis=1)  # (K + E + 1, m)
     count = ((b[None, :, :] > starts[:, None, :]) & np.isfinite(xc)[None, :, :]).sum(axis=1)
-    state = _state_of_count(count)
-    out = codes[state, np.arange(m)[None, :], np.minimum(j, bp.shape[0])].T  # (m, K + E + 1)
-    return allbp, out
+    out = codes[_state_of_count(count), np.arange(m)[None, :], j].T  # (m, K + E + 1)
+    return allbp, out, crossing
 
 
 def _combo_codes(combos: dict, lab, alt, g, ag) -> np.ndarray:
@@ -290,9 +294,14 @@ def _unpack(u: int) -> tuple[int, int, int, int]:
     return (u >> 15) - 1, ((u >> 10) & 31) - 1, ((u >> 5) & 31) - 1, (u & 31) - 1
 
 
-def _merge(bp, codes):
-    """Drop the breakpoints with the same outcome on both sides (codes (n, K + 1)); pad with +inf."""
-    keep = (codes[:, 1:] != codes[:, :-1]).T & np.isfinite(bp)  # (K, n); +inf is never crossed
+def _merge(bp, codes, force=None):
+    """Drop the breakpoints with the same outcome on both sides (codes (n, K + 1)), except where ``force``
+    (the polygon crossings: their guard bands are found by the compiled pass's check on the kept ones);
+    pad with +inf."""
+    keep = (codes[:, 1:] != codes[:, :-1]).T  # (K, n)
+    if force is not None:
+        keep |= force
+    keep &= np.isfinite(bp)  # +inf is never crossed
     kk = int(keep.sum(axis=0).max(initial=0))
     order = np.argsort(~keep, axis=0, kind="stable")[:kk]  # kept breakpoints first, in order
     new_bp = np.take_along_axis(np.where(keep, bp, np.inf), order, axis=0)

@@ -228,7 +228,7 @@ def test_pairs_pass(compiled, monkeypatch, params, over):
     at = np.where(np.isfinite(at) & (at >= 1e-30) & (at <= 1e30), at, v)
     for w in (v, 10 ** rng.uniform(-4, 4, v.size), at, np.nextafter(at, 0), np.nextafter(at, np.inf)):
         assert_same(*_pairs_both(monkeypatch, pairs, w))
-    assert t.compiled is not None and t.compiled["f"].size > 0  # the polygon pairs went through the pass
+    assert t.compiled is not None and t.polygon is not None and t.polygon.f.size > 0  # polygon pairs went through the pass
 
 
 def test_pairs_golden_grid_and_stability(compiled, monkeypatch, params):
