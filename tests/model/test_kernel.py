@@ -231,6 +231,24 @@ def test_pairs_pass(compiled, monkeypatch, params, over):
     assert t.compiled is not None and t.polygon is not None and t.polygon.f.size > 0  # polygon pairs went through the pass
 
 
+def test_pairs_pass_within_float32_of_breakpoints_and_in_guard_bands(compiled, monkeypatch, params):
+    # the compiled pass compares float32 bits: velocities on both sides of the float32 roundings of the
+    # breakpoints, within one float32 step (redone in float64), and in the polygon crossings' bands
+    from test_pairs_pass import at_breakpoints, near_crossings
+
+    m1, m2, v, phi1, phi2 = make_sample(200_000, seed=29)
+    pairs = Pairs(m1, m2, phi1, phi2, params)
+    rng = np.random.default_rng(11)
+    at = at_breakpoints(pairs._table, v, rng)
+    b32 = at.astype(np.float32).astype(float)
+    ws = [b32, np.nextafter(b32, 0), np.nextafter(b32, np.inf), at * (1 + 6e-8), at * (1 - 6e-8), at * (1 + 2.4e-7), at * (1 - 2.4e-7)]
+    for w in ws + near_crossings(pairs._table, v, rng):
+        w = np.clip(w, 1e-30, 1e30)
+        a, b = _pairs_both(monkeypatch, pairs, w)
+        assert_same(a, b)
+        assert_same(a, classify(m1, m2, w, phi1, phi2, params))
+
+
 def test_pairs_golden_grid_and_stability(compiled, monkeypatch, params):
     for args in (golden_grid(), np.array(list(_stability_points(params))).T):
         m1, m2, v, phi1, phi2 = args
