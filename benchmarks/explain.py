@@ -175,13 +175,17 @@ def _pairs(res: dict) -> str:
     d = q["dustpy"]
     return (
         f"{q['n']:.0e} pairs of the sample prepared in {q['prepare_s']:.2f} s (at most {q['breakpoints_max']} velocity "
-        f"breakpoints per pair; {q['polygon_pairs']} pairs count Exp 18 polygon crossings per call); full `classify` "
-        f"{t['classify'] * 1e9:.1f} ns per collision, `Pairs.classify(v, out=)` {t['pairs'] * 1e9:.1f} ns: "
-        f"{q['ratio']:.3f}x.  DustPy-shaped ({d['pairs']} pairs, {d['steps']} steps): {d['ns_per_pair_step']:.1f} ns per "
-        f"pair and step against {d['classify_ns_per_pair_step']:.1f} ns for classify.  A call is a few whole-array "
-        "numpy passes per chunk (one comparison per breakpoint, four table look-ups, the probability); at 1e6 pairs it "
-        "streams ~90 bytes per pair (breakpoints, tables, outputs), so it is bound by memory traffic and numpy's "
-        "per-pass cost, not by arithmetic."
+        f"breakpoints per pair; {q['polygon_pairs']} pairs whose outcome depends on the Exp 18 polygon, their crossings "
+        f"among the breakpoints); full `classify` {t['classify'] * 1e9:.1f} ns per collision, `Pairs.classify(v, out=)` "
+        f"{t['pairs'] * 1e9:.1f} ns: {q['ratio']:.3f}x.  DustPy-shaped ({d['pairs']} pairs, {d['steps']} steps): "
+        f"{d['ns_per_pair_step']:.1f} ns per pair and step against {d['classify_ns_per_pair_step']:.1f} ns for classify.  "
+        "Per chunk of 2^16 pairs a call copies and checks the velocities (a copy, two reductions), does four whole-array "
+        "numpy operations per breakpoint row (compare, negate, AND, XOR of the two packed outcome bytes), unpacks the "
+        "four int8 outputs and writes the probabilities; the polygon pairs check the crossings' guard bands and the "
+        "pairs with a probability set it, on chunk-local subsets.  That is ~25 numpy passes of ~0.1-0.8 ns per pair, "
+        "and ~60 bytes per pair from and to memory (velocities in and out, 8 bytes per breakpoint row, 2 per XOR row, "
+        "the outputs, the probability): at 1e6 pairs it is bound by memory traffic and numpy's per-pass cost, not by "
+        "arithmetic."
     )
 
 
@@ -217,11 +221,11 @@ def _pairs_kernel(res: dict) -> str:
     return (
         f"{q['n']:.0e} prepared pairs, new velocities, `out=`: compiled pass {t['kernel'] * 1e9:.1f} ns per pair, numpy pass "
         f"{t['numpy'] * 1e9:.1f} ns, full `classify` {t['classify'] * 1e9:.1f} ns: {q['ratio']:.3f}x (numpy pass {q['numpy_ratio']:.3f}x); "
-        f"mismatches {q['mismatches']}.  The pass counts each pair's breakpoints at or below v and looks its interval's "
-        "outcome up; the polygon pairs compare numpy's log10 v with their stored edge crossings.  No arithmetic on "
-        "the thresholds, so exact by construction.  Per call it still checks the velocities (two reductions), copies "
-        "them into the result and streams ~80 bytes per pair (breakpoints, codes, probability, outputs): at 1e6 pairs "
-        "memory-bound."
+        f"mismatches {q['mismatches']}.  One loop over the same tables as the numpy pass, vectorized: per breakpoint row "
+        "it compares the float32 bits of v and of the breakpoint (exact two float32 steps apart or more; a pair within "
+        "one step is redone in float64, a polygon pair in log10 v) and XORs the outcome change in.  Per call numpy "
+        "copies the velocities and fills the probabilities; the loop reads ~40 bytes per pair (the velocity, 4 bytes "
+        "per breakpoint row, 2 per XOR row) and writes the four outputs: at 1e6 pairs memory-bound."
     )
 
 

@@ -15,7 +15,8 @@ then only compares the new velocities with the breakpoints
 :mod:`dustmap.model.kernel_pairs`), so its result is the same, array for
 array, as ``dustmap.classify(m1, m2, v, phi1, phi2, params, r_m)`` (tested on
 the golden grid, the stability cases, random pairs at random velocities, at
-every breakpoint and the floats beside it).  See docs/grid-codes.md.
+every breakpoint and the floats beside it, in the polygon's guard bands).
+See docs/grid-codes.md.
 """
 
 from __future__ import annotations
@@ -82,8 +83,10 @@ class Pairs:
     The velocity-independent fields of every :class:`~dustmap.Classification`
     it returns (``ctype``, ``mp``, ``mt``, ``phip``, ``phit``,
     ``first_is_projectile``, ``breakup_is_target``) are the same read-only
-    arrays, shared by all results; the others are new arrays per call, or
-    the arrays of ``out``.
+    arrays, shared by all results; the others (``label``, ``alt_label``,
+    ``p_label``, ``growth``, ``alt_growth`` and a copy of ``v``) are new
+    arrays per call, or the arrays of ``out``, which belong to the caller and
+    are rewritten by every call that gets them.
     """
 
     def __init__(self, m1, m2, phi1, phi2, params: Params | None = None, r_m: float | None = None):
@@ -99,7 +102,6 @@ class Pairs:
             k: _readonly(np.reshape(x, self.shape))
             for k, x in (("ctype", ctype), ("mp", mp), ("mt", mt), ("phip", phip), ("phit", phit), ("first_is_projectile", first), ("breakup_is_target", brk))
         }
-        self._ctype = ctype
         self._table = PairTable(mp, mt, phip, phit, ctype, p)
 
     def __len__(self) -> int:

@@ -117,23 +117,18 @@ class Polygon:
         f = np.concatenate([g[0] for g in groups])
         order = np.argsort(f, kind="stable")
         self.f = f[order].astype(np.intp)
-        self.e = max(g[1].shape[0] for g in groups)
-        self.k = max(g[2].shape[0] for g in groups)
-
-        def cat(i, fill):
-            rows = self.e if i == 1 else self.k
-            return np.concatenate([np.concatenate([g[i], np.full((rows - g[i].shape[0], g[i].shape[1]), fill)]) for g in groups], axis=1)[:, order]
-
-        xc = np.sort(cat(1, -np.inf), axis=0)[::-1]  # per pair, the spanning edges' crossings first
+        xc = np.sort(_side_by_side([g[1] for g in groups], -np.inf)[:, order], axis=0)[::-1]  # spanning edges first
         self.e = int(np.isfinite(xc).sum(axis=0).max(initial=0))
-        self.xc, self.bp = np.ascontiguousarray(xc[: self.e]), np.ascontiguousarray(cat(2, np.inf))
+        self.xc = np.ascontiguousarray(xc[: self.e])
+        self.bp = np.ascontiguousarray(_side_by_side([g[2] for g in groups], np.inf)[:, order])
+        self.k = self.bp.shape[0]
         b = np.where(np.isfinite(self.xc), np.power(10.0, self.xc), np.inf)
         self.lo, self.hi = b * (1.0 - GUARD_LOG), b * (1.0 + GUARD_LOG)
         states = _state_of_count(np.arange(self.e + 1))
         packed = []
         for g in groups:  # (2, 3 states, n_g, K + 1) -> (2, n_g, e + 1, k + 1): outputs per crossing count and interval
-            p = g[3][:, states].transpose(0, 2, 1, 3)
-            packed.append(np.concatenate([p, np.repeat(p[..., -1:], self.k + 1 - p.shape[-1], axis=-1)], axis=-1))
+            q = g[3][:, states].transpose(0, 2, 1, 3)
+            packed.append(np.concatenate([q, np.repeat(q[..., -1:], self.k + 1 - q.shape[-1], axis=-1)], axis=-1))
         self.out = np.ascontiguousarray(np.concatenate(packed, axis=1)[:, order].reshape(2, -1))
         self.base = np.arange(self.f.size, dtype=np.intp) * ((self.e + 1) * (self.k + 1))
 
@@ -192,9 +187,12 @@ class PairTable:
         self.p0 = np.ascontiguousarray(outs[:, :, 0])
         self.x = np.ascontiguousarray((outs[:, :, 1:] ^ outs[:, :, :-1]).transpose(2, 0, 1))
         self.x *= np.isfinite(self.bp)[:, None, :]  # the padding (+inf) is never crossed
-        self.pidx = np.flatnonzero((prob != 1.0) & _sometimes_alt(self.p0, self.x, self.bp))
-        self.pval = prob[self.pidx]
         self.polygon = Polygon(groups) if groups else None
+        sometimes = _sometimes_alt(self.p0, self.x, self.bp)
+        if self.polygon is not None:
+            sometimes[self.polygon.f] = True  # inside a guard band, any state's outcome
+        self.pidx = np.flatnonzero((prob != 1.0) & sometimes)
+        self.pval = prob[self.pidx]
         self.work = 0  # pairs classified so far (DUSTMAP_KERNEL=auto loads the kernel after PAIRS_COLD_MIN)
         self.plan = None  # set on the numpy pass's first use (dustmap.model.pairs_pass.ChunkPlan)
         self.compiled = None  # set on the compiled pass's first use (dustmap.model.kernel_pairs)
@@ -247,6 +245,12 @@ class PairTable:
                     raise NotImplementedError(f"panel {panel}: a pair with two different probabilities")  # pragma: no cover
                 prob = np.where(isprob, pl, prob)
         return codes, prob
+
+
+def _side_by_side(arrays, fill) -> np.ndarray:
+    """2-d arrays (rows, n_i) side by side, the shorter ones padded with rows of ``fill``."""
+    rows = max(a.shape[0] for a in arrays)
+    return np.concatenate([np.concatenate([a, np.full((rows - a.shape[0], a.shape[1]), fill)]) for a in arrays], axis=1)
 
 
 def _sometimes_alt(p0, x, bp) -> np.ndarray:
