@@ -1,6 +1,7 @@
 """The numpy pass of :meth:`dustmap.Pairs.classify`: comparisons and bitwise operations on the prepared tables.
 
-The pairs are done in chunks that stay in cache (:data:`CHUNK`).  For each
+``p_label`` is first set to 1 in one pass over the whole array.  Then the
+pairs are done in chunks that stay in cache (:data:`CHUNK`).  For each
 chunk, :func:`main_pass`
 
 1. copies the velocities into the result's ``v`` and checks them (two
@@ -15,8 +16,8 @@ chunk, :func:`main_pass`
    velocity lies in a crossing's guard band, and takes the outcome of those
    that do from numpy's log10 v (:meth:`~dustmap.model.pairs_table.Polygon.exact`);
 4. unpacks the four int8 outputs (:func:`~dustmap.model.pairs_table.unpack`);
-5. sets ``p_label`` to 1, or the pair's probability where its ``alt_label``
-   is set (as classify).
+5. sets ``p_label`` of the pairs with a probability to it where their
+   ``alt_label`` is set (as classify).
 
 Comparisons, XORs and copies only: every output is the table's, bit for bit.
 The subsets of steps 2, 3 and 5 are indexed within the chunk, so that their
@@ -148,8 +149,8 @@ def _bands(poly, sub, c, vv, acc) -> None:
 
 
 def fix_bands(poly, vout, outs, sel) -> None:
-    """The int8 outputs of the polygon pairs ``sel`` (positions in ``poly.f``, velocities in a guard band)
-    from numpy's log10 v, after the compiled pass."""
+    """The int8 outputs of the polygon pairs ``sel`` (positions in ``poly.f``) from numpy's log10 v, after the
+    compiled pass (which found their velocities within a float32 step of a breakpoint)."""
     got = [np.empty(sel.size, dtype=np.int8) for _ in outs]
     unpack(poly.exact(sel, vout.take(poly.f[sel])), got)
     for o, g in zip(outs, got):
