@@ -31,7 +31,7 @@ def _arrays(table) -> dict:
     """The arrays of the compiled passes: the breakpoints' float32 bits, index arrays as int64."""
     with np.errstate(over="ignore"):  # beyond float32's range: inf, still ordered
         bpi = table.bp.astype(np.float32).view(np.int32)
-    return {"bpi": bpi, "pidx": table.pidx.astype(np.int64), "found": np.empty(table.n, dtype=np.int64)}
+    return {"bpi": bpi, "pidx": table.pidx.astype(np.int64)}
 
 
 def classify_pairs(table, v, vout, outs, prob) -> bool:
@@ -46,14 +46,14 @@ def classify_pairs(table, v, vout, outs, prob) -> bool:
     if v is not None:
         np.copyto(vout, v)
     prob.fill(1.0)
-    nf = module.pairs_pass(vout, a["bpi"], table.bp, table.p0, table.x, *outs, *VELOCITY_LIMITS, a["found"])
+    found = np.empty(table.n, dtype=np.int64)  # pages touched only for the (rare) pairs found
+    nf = module.pairs_pass(vout, a["bpi"], table.bp, table.p0, table.x, *outs, *VELOCITY_LIMITS, found)
     if nf < 0:
         return False
     if nf and table.polygon is not None:  # near a breakpoint: in a crossing's guard band, the count from log10 v
-        poly = table.polygon
-        at = np.searchsorted(poly.f, a["found"][:nf])
-        hit = at < poly.f.size
-        hit[hit] = poly.f[at[hit]] == a["found"][:nf][hit]
+        poly, found = table.polygon, found[:nf]
+        at = np.minimum(np.searchsorted(poly.f, found), poly.f.size - 1)
+        hit = poly.f[at] == found
         if hit.any():
             fix_bands(poly, vout, outs, at[hit])
     module.pairs_prob(a["pidx"], table.pval, outs[1], prob)
