@@ -2,10 +2,10 @@
 
 ``pairs_pass`` (:data:`~dustmap.model.kernel_template.PAIRS_PASS`, compiled
 with the kernel) does what the numpy pass (:mod:`dustmap.model.pairs_pass`)
-does, in one loop per block of pairs: check the velocities, start the packed
-outputs from the lowest interval's, XOR in the breakpoint rows whose
-``v >= bp[r]`` holds (:class:`~dustmap.model.pairs_table.PairTable`) and
-unpack them.  It reads the breakpoints as float32 (half the bytes: the pass
+does, in one loop per block of pairs: copy and check the velocities, set
+``p_label`` to 1, start the packed outputs from the lowest interval's, XOR
+in the breakpoint rows whose ``v >= bp[r]`` holds
+(:class:`~dustmap.model.pairs_table.PairTable`) and unpack them.  It reads the breakpoints as float32 (half the bytes: the pass
 is bound by memory traffic), which decides ``v >= bp`` exactly unless v and
 bp round to the same or to neighbouring float32s; such a pair (v within
 ~1e-7 of a breakpoint) is redone with the float64 breakpoints.  Every
@@ -43,11 +43,12 @@ def classify_pairs(table, v, vout, outs, prob) -> bool:
     if table.compiled is None:
         table.compiled = _arrays(table)
     a, module = table.compiled, load()
-    if v is not None:
-        np.copyto(vout, v)
-    prob.fill(1.0)
+    if v is None or not v.flags.writeable:  # (the compiled signature takes writeable arrays)
+        if v is not None:
+            np.copyto(vout, v)
+        v = vout
     found = np.empty(table.n, dtype=np.int64)  # pages touched only for the (rare) pairs found
-    nf = module.pairs_pass(vout, a["bpi"], table.bp, table.p0, table.x, *outs, *VELOCITY_LIMITS, found)
+    nf = module.pairs_pass(v, vout, prob, a["bpi"], table.bp, table.p0, table.x, *outs, *VELOCITY_LIMITS, found)
     if nf < 0:
         return False
     if nf and table.polygon is not None:  # near a breakpoint: in a crossing's guard band, the count from log10 v

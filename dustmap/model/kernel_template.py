@@ -159,7 +159,7 @@ for e in range(edges.shape[1]):  # edges outside, collisions inside: the inner l
 FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossing[i] > 0) & (crossing[i] % 2 == 0)"}
 
 #: The passes of :class:`dustmap.Pairs` (not generated; :mod:`dustmap.model.kernel_pairs`).  ``pairs_pass``,
-#: per block of pairs: check v, start the two packed output bytes from ``p0``, XOR in ``x[r]`` where
+#: per block of pairs: copy and check v, set p_label to 1, start the two packed output bytes from ``p0``, XOR in ``x[r]`` where
 #: ``v >= bp[r]`` (:class:`~dustmap.model.pairs_table.PairTable`) and unpack them (each code + 1 in a
 #: nibble).  It compares float32 bits: ``bpi`` holds those of float32(bp) (rounded to nearest), and as
 #: rounding is monotone, bits(float32(v)) - bpi >= 2 means v > bp and <= -2 means v < bp.  A pair with a
@@ -169,13 +169,14 @@ FLAG_SOURCES = {"exp18_inside": "crossing[i] % 2 == 1", "exp18_below": "(crossin
 #: where alt_label is set.
 PAIRS_PASS = """
 @njit(
-    "int64(float64[::1], int32[:, ::1], float64[:, ::1], uint8[:, ::1], uint8[:, :, ::1], int8[::1], int8[::1], int8[::1],"
-    " int8[::1], float64, float64, int64[::1])",
+    "int64(float64[::1], float64[::1], float64[::1], int32[:, ::1], float64[:, ::1], uint8[:, ::1], uint8[:, :, ::1], int8[::1],"
+    " int8[::1], int8[::1], int8[::1], float64, float64, int64[::1])",
     error_model="numpy",
     cache=True,
 )
-def pairs_pass(v, bpi, bp, p0, x, label_o, alt_o, growth_o, altg_o, vlo, vhi, found):
-    \"\"\"Pairs.classify: outputs of each pair's interval; the number of pairs redone in float64 (in found), -1 for a bad v.\"\"\"
+def pairs_pass(v, vout, prob_o, bpi, bp, p0, x, label_o, alt_o, growth_o, altg_o, vlo, vhi, found):
+    \"\"\"Pairs.classify: v copied, p_label 1, outputs of each pair's interval; the number of pairs redone in float64
+    (in found), -1 for a bad v.\"\"\"
     n = v.size
     k = bp.shape[0]
     bad = 0
@@ -188,10 +189,12 @@ def pairs_pass(v, bpi, bp, p0, x, label_o, alt_o, growth_o, altg_o, vlo, vhi, fo
     for s in range(0, n, 1024):
         e = min(s + 1024, n)
         m = e - s
-        vs, a0, a1 = v[s:e], p0[0, s:e], p0[1, s:e]
+        vs, vo, po, a0, a1 = v[s:e], vout[s:e], prob_o[s:e], p0[0, s:e], p0[1, s:e]
         for i in range(m):
             vi = vs[i]
             bad += (vi < vlo) | (vi > vhi) | (vi != vi)
+            vo[i] = vi
+            po[i] = 1.0
             v32[i] = np.float32(vi)
             acc0[i] = a0[i]
             acc1[i] = a1[i]
