@@ -223,9 +223,10 @@ def _pairs_kernel(res: dict) -> str:
         f"{t['numpy'] * 1e9:.1f} ns, full `classify` {t['classify'] * 1e9:.1f} ns: {q['ratio']:.3f}x (numpy pass {q['numpy_ratio']:.3f}x); "
         f"mismatches {q['mismatches']}.  One loop over the same tables as the numpy pass, vectorized: per breakpoint row "
         "it compares the float32 bits of v and of the breakpoint (exact two float32 steps apart or more; a pair within "
-        "one step is redone in float64, a polygon pair in log10 v) and XORs the outcome change in.  Per call numpy "
-        "copies the velocities and fills the probabilities; the loop reads ~40 bytes per pair (the velocity, 4 bytes "
-        "per breakpoint row, 2 per XOR row) and writes the four outputs: at 1e6 pairs memory-bound."
+        "one step is redone in float64, a polygon pair in log10 v) and XORs the outcome change in; it also copies the "
+        "velocities and sets the probabilities to 1 (a second loop sets those of the pairs with one).  It reads ~34 "
+        "bytes per pair (the velocity, 4 bytes per breakpoint row, 2 per XOR row and 2 for the lowest interval) and "
+        "writes ~20 (v, p_label, the four outputs): at 1e6 pairs memory-bound."
     )
 
 
