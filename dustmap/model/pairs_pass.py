@@ -33,9 +33,10 @@ from .pairs_table import unpack
 
 __all__ = ["CHUNK", "SPARSE", "ChunkPlan", "main_pass", "fix_bands"]
 
-#: Pairs per chunk: the chunk's velocities, breakpoint rows and outputs stay in L2 while each
-#: numpy call still amortizes its ~1 us overhead.
-CHUNK = 1 << 16
+#: Pairs per chunk: the chunk's velocities (1 MB) and temporaries (0.6 MB) about fill a 2 MB L2 while
+#: the ~40 numpy calls of a chunk (~40 us of overhead) cost ~0.3 ns per pair (benchmarks: 2^16 and
+#: 2^18 are slower by ~5%).
+CHUNK = 1 << 17
 
 #: A breakpoint row filled (finite) for fewer than this share of the pairs is done on those pairs only.
 SPARSE = 0.05
