@@ -179,7 +179,7 @@ def _pairs(res: dict) -> str:
         f"among the breakpoints); full `classify` {t['classify'] * 1e9:.1f} ns per collision, `Pairs.classify(v, out=)` "
         f"{t['pairs'] * 1e9:.1f} ns: {q['ratio']:.3f}x.  DustPy-shaped ({d['pairs']} pairs, {d['steps']} steps): "
         f"{d['ns_per_pair_step']:.1f} ns per pair and step against {d['classify_ns_per_pair_step']:.1f} ns for classify.  "
-        "Per chunk of 2^17 pairs a call copies and checks the velocities (a copy, two reductions), does four whole-array "
+        "Per chunk of 2^16 pairs a call copies and checks the velocities (a copy, two reductions), does four whole-array "
         "numpy operations per breakpoint row (compare, negate, AND, XOR of the two packed outcome bytes), unpacks the "
         "four int8 outputs and writes the probabilities; the polygon pairs check the crossings' guard bands and the "
         "pairs with a probability set it, on chunk-local subsets.  That is ~25 numpy passes of ~0.1-0.8 ns per pair, "

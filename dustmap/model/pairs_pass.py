@@ -33,10 +33,10 @@ from .pairs_table import unpack
 
 __all__ = ["CHUNK", "SPARSE", "ChunkPlan", "main_pass", "fix_bands"]
 
-#: Pairs per chunk: the chunk's velocities (1 MB) and temporaries (0.6 MB) about fill a 2 MB L2 while
-#: the ~40 numpy calls of a chunk (~40 us of overhead) cost ~0.3 ns per pair (benchmarks: 2^16 and
-#: 2^18 are slower by ~5%).
-CHUNK = 1 << 17
+#: Pairs per chunk: the chunk's velocities (512 kB) and temporaries (~0.3 MB) stay in L2 while the
+#: ~40 numpy calls of a chunk (~40 us of overhead) cost ~0.6 ns per pair (2^15 to 2^17 measure the
+#: same within the noise of a shared machine).
+CHUNK = 1 << 16
 
 #: A breakpoint row filled (finite) for fewer than this share of the pairs is done on those pairs only.
 SPARSE = 0.05
