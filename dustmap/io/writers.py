@@ -147,10 +147,14 @@ class CsvWriter(_Writer):
             self._header = True
 
     def write(self, chunk, result):
-        text = [_texts(col) for col in self.spec.columns(chunk, result)]
+        from .textrows import ROWS_PER_PASS, csv_rows, write_bytes
+
+        cols = self.spec.columns(chunk, result)
+        n = len(cols[0].values) if cols else 0
+        parts = [csv_rows(cols, lo, min(lo + ROWS_PER_PASS, n)) for lo in range(0, n, ROWS_PER_PASS)]
         self._write_header()
-        if text and text[0]:
-            self.fh.write("\n".join(map(",".join, zip(*text))) + "\n")
+        for part in parts:
+            write_bytes(self.fh, part)
 
     def close(self):
         self._write_header()

@@ -1,0 +1,412 @@
+"""Exact ``repr`` of whole float64 arrays, vectorized: the text of every element, byte for byte ``repr(float(x))``.
+
+Python writes a float as the shortest string that reads back as the same
+float (of several, the one nearest the float), fixed-point when the decimal
+exponent ``e`` (``10**e <= |x| < 10**(e+1)``) is in ``-4 <= e < 16``
+(``0.0001``, ``123.0``), otherwise in scientific notation (``1e-05``,
+``1.5e+16``).  This module finds those digits for a whole array with numpy
+float64 arithmetic only, and hands the few elements it cannot prove right to
+``repr`` itself.
+
+The method, for a normal float ``x > 0`` (zeros are written directly;
+subnormals, infinities and NaN go to ``repr``):
+
+1. ``e = floor(log10(x))``; next to a power of ten that can be one off, which
+   step 2 notices (``y`` out of range) and corrects.
+2. ``y = x * 10**(16 - e)``, in ``[1e16, 1e17)``, to within ``5e-15``: the
+   power of ten is held as ``2**t * (mh + ml)`` (``mh + ml`` its value to 106
+   bits, from exact integers), ``x * 2**t * mh`` is formed exactly as a sum
+   of two floats (Dekker's product), ``x * 2**t * ml`` added; ``y = M + f``
+   with ``M`` an integer and ``0 <= f < 1``.  Every comparison below keeps a
+   margin ``DELTA = 2**-40``, 200 times that error.
+3. For ``k = 15, 16, 17`` digits: the nearest ``k``-digit mantissa and its
+   distance ``d`` from ``y`` (in units of ``M``).  It reads back as ``x`` when
+   ``d`` is below ``h``, half the gap from ``x`` to its neighbour on that
+   side, scaled like ``y`` (``h = y * 2**-53 / m`` for the significand ``m`` of
+   ``x``; the gap below a power of two is half the gap above).  A ``k`` is
+   *taken* when that is proven with the margin to spare, *passed over* when the
+   opposite is, and the element goes to ``repr`` when neither is.
+
+Why the first ``k`` taken gives ``repr``'s digits.  Half a gap of a normal
+float is at most ``2**-53 * x``, less than half a unit in the 15th digit
+(``5e-15 * 10**e``).  So a string of at most 15 digits that reads back as
+``x`` is within half a 15-digit unit of ``x``: it is the nearest 15-digit
+grid point, padded with zeros.  Hence ``repr`` has at most 15 digits exactly
+when the rounded 15-digit mantissa reads back, and then it is that mantissa,
+trailing zeros stripped.  Otherwise ``repr`` has 16 or 17 digits and is, of
+the strings of that length that read back, the nearest to ``x``: the rounded
+mantissa, if it reads back and is not a near-tie (those go to ``repr``).
+If the rounded 16-digit mantissa does not read back, no 16-digit string does
+(the neighbour on the other side is farther and its gap no larger), except
+next to a power of two, where the element goes to ``repr``.  Seventeen digits
+always read back.
+
+The text comes as *cells* (see :mod:`dustmap.io.textrows`): words of 8
+characters, NUL after each row's text.
+"""
+
+from __future__ import annotations
+
+import functools
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = ["exact_available", "float_cells", "int_cells", "text_cell", "shortest", "DELTA"]
+
+#: The margin of every comparison in units of the 17th digit (the arithmetic is good to 5e-15).
+DELTA = 2.0**-40
+_MANT = np.uint64((1 << 52) - 1)
+_ONE = np.uint64(1023 << 52)  # the exponent bits of 1.0
+_SPLIT = 134217729.0  # 2**27 + 1 (Veltkamp's split)
+_E_LO, _E_HI = -330, 310  # decimal exponents covered by the tables
+_DOT, _ZERO = ord("."), ord("0")
+
+
+def _pow10_parts(s: int) -> tuple[int, float, float, float]:
+    """``10**s == 2**t * (mh + ml)`` to 106 bits, ``1 <= mh < 2``, and ``mh`` split in halves: ``(t, mh_hi, mh_lo, ml)``."""
+    v = Fraction(10) ** s
+    t = v.numerator.bit_length() - v.denominator.bit_length()
+    if v < Fraction(2) ** t:
+        t -= 1
+    m = v / Fraction(2) ** t
+    mh = float(m)  # correctly rounded
+    ml = float(m - Fraction(mh))
+    c = _SPLIT * mh
+    hi = c - (c - mh)
+    return t, hi, mh - hi, ml
+
+
+@functools.lru_cache(maxsize=None)
+def _tables():
+    """The constant tables: powers of ten by ``s = 16 - e``, 4-digit groups, their trailing zeros."""
+    parts = np.array([_pow10_parts(s) for s in range(16 - _E_HI, 16 - _E_LO + 1)])
+    pow10 = (parts[:, 0].astype(np.int32), np.ascontiguousarray(parts[:, 1:]))  # t; mh_hi, mh_lo, ml
+    groups = np.array([f"{v:04d}" for v in range(10_000)], dtype="S4").view("<u4").astype(np.uint64)
+    tz = np.array([4 - len(f"{v:04d}".rstrip("0")) for v in range(10_000)], dtype=np.int64)
+    return pow10, groups, tz
+
+
+@functools.lru_cache(maxsize=None)
+def _layout_tables():
+    """By ``(e - _E_LO) * 18 + nd`` (exponent, significant digits): the body key ``dot * 19 + length``,
+    the lead ``z`` (``0.000`` before the digits), the row of the exponent suffix (-1: none); and the suffixes."""
+    e = np.repeat(np.arange(_E_LO, _E_HI + 1), 18)
+    nd = np.tile(np.arange(18), _E_HI - _E_LO + 1)
+    pos = (e >= 0) & (e < 16)
+    small = (e >= -4) & (e < 0)
+    expo = ~(pos | small)
+    dot_e = expo & (nd > 1)
+    dot = np.where(pos, e, np.where(dot_e, 0, 17))
+    length = np.where(pos, np.maximum(nd, e + 2) + 1, nd + dot_e).clip(0, 18)
+    z = np.where(small, -e, 0)
+    suffix_row = np.where(expo, e - _E_LO, -1)
+    suffixes = _words([f"e{v:+03d}" for v in range(_E_LO, _E_HI + 1)] + [""])  # the last: none
+    return (dot * 19 + length).astype(np.int64), length.astype(np.int64), z.astype(np.int64), suffix_row, suffixes
+
+
+def _words(texts: list[str]) -> np.ndarray:
+    """Strings of up to 8 ASCII characters as little-endian uint64 words (character ``j`` in byte ``j``)."""
+    return np.array(texts, dtype="S8").view("<u8")
+
+
+def _scaled(a: np.ndarray, e: np.ndarray):
+    """``y = a * 10**(16 - e)`` as an integer part ``M`` (int64) and a fraction ``0 <= f < 1``."""
+    t, parts = _tables()[0]
+    i = _E_HI - e  # the row of s = 16 - e
+    m = np.take(parts, i, axis=0)
+    m_hi, m_lo, ml = m[:, 0], m[:, 1], m[:, 2]
+    a2 = np.ldexp(a, t[i])  # exact: about 1e16
+    p = m_hi + m_lo
+    p *= a2
+    a_hi = a2 * _SPLIT
+    a_lo = a_hi - a2
+    a_hi -= a_lo  # the high half of a2 (Veltkamp)
+    np.subtract(a2, a_hi, out=a_lo)
+    r = a_hi * m_hi  # Dekker: ((a_hi*m_hi - p) + a_hi*m_lo + a_lo*m_hi) + a_lo*m_lo, exactly a2*mh - p
+    r -= p
+    tmp = a_hi * m_lo
+    r += tmp
+    r += np.multiply(a_lo, m_hi, out=tmp)
+    r += np.multiply(a_lo, m_lo, out=tmp)
+    r += np.multiply(a2, ml, out=tmp)
+    fl = np.floor(r)
+    M = p.astype(np.int64)
+    M += fl.astype(np.int64)
+    r -= fl
+    return M, r
+
+
+def _outside(M: np.ndarray) -> np.ndarray:
+    """Where ``M`` is not in ``[1e16, 1e17)``."""
+    return (M - 10**16).view(np.uint64) >= np.uint64(9 * 10**16)
+
+
+def _exponent_and_scaled(a: np.ndarray):
+    """The decimal exponent ``e`` of positive normal floats and the scaled ``M + f`` (:func:`_scaled`).
+
+    ``floor(log10(a))`` can be one off next to a power of ten; then ``M`` leaves
+    ``[1e16, 1e17)`` and those few elements are scaled again with ``e`` corrected.
+    Returns ``e, M, f, bad`` (``bad``: None, or where even that failed).
+    """
+    e = np.floor(np.log10(a)).astype(np.int64)
+    M, f = _scaled(a, e)
+    off = _outside(M)
+    if not off.any():
+        return e, M, f, None
+    i = np.flatnonzero(off)
+    e[i] += np.where(M[i] >= 10**17, 1, -1)
+    M[i], f[i] = _scaled(a[i], e[i])
+    return e, M, f, _outside(M)
+
+
+def _grid(M, f, D: int):
+    """For the multiples of ``D`` near ``y = M + f``: the distance ``d`` to the nearest, that multiple, and whether it is below ``y``."""
+    c = M // D
+    c *= D
+    R = M - c
+    R = R + f  # in [0, D)
+    up = R >= 0.5 * D
+    np.add(c, D, out=c, where=up)
+    R -= 0.5 * D
+    np.abs(R, out=R)
+    np.subtract(0.5 * D, R, out=R)
+    return R, c, ~up
+
+
+def _limits(h: np.ndarray, pow2, below):
+    """Half the gap on the candidate's side, minus and plus the margin (the gap below a power of two is half)."""
+    if pow2 is not None:
+        h = np.where(pow2 & below, 0.5 * h, h)
+    return h - DELTA, h + DELTA
+
+
+def shortest(a: np.ndarray):
+    """Shortest round-trip digits of positive normal float64 values.
+
+    Parameters
+    ----------
+    a : ndarray of float64
+        Positive, normal (not subnormal), finite values.
+
+    Returns
+    -------
+    G : ndarray of int64
+        The digits as a 17-digit integer, zero-padded (``10**16 <= G < 10**17``).
+    e : ndarray of int64
+        The decimal exponent of the first digit.
+    ok : ndarray of bool
+        Where the digits are proven to be ``repr``'s (elsewhere, ask ``repr``).
+    """
+    e, M, f, bad = _exponent_and_scaled(a)
+    mant = a.view(np.uint64) & _MANT
+    h = M.astype(np.float64)
+    h *= 2.0**-53
+    h /= (mant | _ONE).view(np.float64)  # half the gap above, in units of M
+    pow2 = mant == 0  # a power of two: the gap below is half the gap above
+    pow2 = pow2 if pow2.any() else None
+    d15, G, below = _grid(M, f, 100)
+    ok15, no15 = _limits(h, pow2, below)
+    ok = d15 < ok15
+    d16, G16, below = _grid(M, f, 10)
+    ok16, no16 = _limits(h, pow2, below)
+    more = d15 > no15
+    take16 = more & (d16 < ok16) & (d16 < 5.0 - DELTA)  # and not a near-tie
+    t = np.abs(f - 0.5)
+    ok17 = _limits(h, pow2, f < 0.5)[0]
+    take17 = more & (d16 > no16) & (0.5 - t < ok17) & (t > DELTA)
+    if pow2 is not None:
+        take17 &= ~pow2  # next to a power of two another 16-digit string may read back
+    ok |= take16
+    ok |= take17
+    np.copyto(G, G16, where=take16)
+    np.copyto(G, M, where=take17)
+    np.add(G, 1, out=G, where=take17 & (f >= 0.5))
+    if bad is not None:
+        ok &= ~bad
+    top = G == 10**17  # rounded up to the next power of ten
+    if top.any():
+        G[top] = 10**16
+        e += top
+    return G, e, ok
+
+
+@functools.lru_cache(maxsize=None)
+def exact_available() -> bool:
+    """Whether this numpy's float64 arithmetic gives the exact texts (checked once against ``repr`` on hard cases)."""
+    x = np.array([5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 1 / 3, 2.0**-30, 9007199254740993.0,
+                  1e23, 8.41e21, 5.0e-310, 123.0, 0.0001, 1e-05, 1e16, 9999999999999998.0, 2.0**60, 0.3, -0.0, 1.5e300])
+    try:
+        from .textrows import join_rows
+
+        got = join_rows(float_cells(x, check=False) + [b"\n"], x.size).decode("ascii").split("\n")[:-1]
+    except Exception:  # pragma: no cover - a numpy without what this needs
+        return False
+    return got == list(map(repr, x.tolist()))
+
+
+def _digits(G: np.ndarray):
+    """The 17 digits of ``G`` as three little-endian words (digit ``j`` in byte ``j``, bytes 17..23 '0'),
+    and the number of significant digits."""
+    _, groups, tz = _tables()
+    top = G // 10**16
+    rest = top * 10**16
+    np.subtract(G, rest, out=rest)
+    hi = rest // 10**8
+    lo = hi * 10**8
+    np.subtract(rest, lo, out=lo)
+    a = hi // 10**4
+    b = a * 10**4
+    np.subtract(hi, b, out=b)
+    c = lo // 10**4
+    d = c * 10**4
+    np.subtract(lo, d, out=d)
+    w0 = top.view(np.uint64)
+    w0 += np.uint64(_ZERO)
+    w0 |= groups[a] << np.uint64(8)
+    gb = groups[b]
+    w0 |= gb << np.uint64(40)
+    gb >>= np.uint64(24)
+    w1 = gb
+    gd = groups[d]
+    w1 |= groups[c] << np.uint64(8)
+    w1 |= gd << np.uint64(40)
+    gd >>= np.uint64(24)
+    gd |= np.uint64(0x3030303030303000)
+    nd = tz[d]
+    np.subtract(17, nd, out=nd)
+    zero = np.flatnonzero(d == 0)
+    if zero.size:  # trailing zeros beyond the last group of four
+        t = tz[a[zero]]
+        for part in (b[zero], c[zero]):
+            t = np.where(part == 0, t + 4, tz[part])
+        nd[zero] = 13 - t
+    return (w0, w1, gd), nd
+
+
+@functools.lru_cache(maxsize=None)
+def _body_masks() -> np.ndarray:
+    """Per ``dot * 19 + length``: the byte masks (3 words each) of the digits before the point,
+    of the digits after it (shifted by one byte), and the point itself: shape ``(3, 3, 18 * 19)``."""
+    out = np.zeros((3, 18 * 19, 24), dtype=np.uint8)
+    u = np.arange(24)
+    for dot in range(18):
+        for length in range(19):
+            k = dot * 19 + length
+            out[0, k] = np.where((u <= dot) & (u < length), 0xFF, 0)
+            out[1, k] = np.where((u >= dot + 2) & (u < length), 0xFF, 0)
+            out[2, k] = np.where((u == dot + 1) & (u < length), _DOT, 0)
+    return np.ascontiguousarray(out.view("<u8").transpose(0, 2, 1))
+
+
+def _body(w: tuple, k: np.ndarray) -> list:
+    """The digits (:func:`_digits` words) with the point placed and the length cut as body key ``k`` says: 3 words."""
+    before, after, point = _body_masks()
+    out = []
+    carry = None
+    for j in range(3):
+        word = w[j]
+        shifted = word << np.uint64(8)
+        if carry is not None:
+            shifted |= carry
+        carry = word >> np.uint64(56)
+        o = np.bitwise_and(word, before[j][k])
+        shifted &= after[j][k]
+        o |= shifted
+        o |= point[j][k]
+        out.append(o)
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def _lead_table() -> np.ndarray:
+    """Words per ``neg * 5 + z``: the sign and, for ``z > 0``, the ``0.`` and zeros before the digits."""
+    return _words([s + ("0." + "0" * (z - 1) if z else "") for s in ("", "-") for z in range(5)])
+
+
+def text_cell(texts: list, words: int = 0):
+    """A cell (see :func:`float_cells`) of ASCII strings, at least ``words`` words wide."""
+    a = np.array(texts, dtype="S") if len(texts) else np.zeros(0, dtype="S1")
+    width = a.dtype.itemsize if len(texts) else 0
+    k = max(-(-width // 8), words, 1)
+    m = a.astype(f"S{8 * k}").view("<u8").reshape(len(texts), k)
+    return [m[:, j] for j in range(k)], width
+
+
+def float_cells(x: np.ndarray, check: bool = True) -> list:
+    """The text of every element of a float64 array, byte for byte ``repr(float(v))``, as cells.
+
+    Parameters
+    ----------
+    x : ndarray
+        1-D float64 values.
+    check : bool
+        Use ``repr`` for all if :func:`exact_available` says so (the check itself passes False).
+
+    Returns
+    -------
+    list of (list of ndarray, int)
+        One to three cells ``(words, width)`` (sign and leading ``0.000``,
+        digits, exponent): ``words`` ``k`` arrays of little-endian uint64, the
+        ``j``-th holding characters ``8j`` to ``8j + 7`` of each row, NUL after
+        the row's text; ``width`` the bytes any row uses (at most ``8 * k``).
+        Element ``i``'s text is the non-NUL bytes of row ``i`` of the cells, in order.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64).ravel()
+    if x.size == 0 or (check and not exact_available()):
+        return [text_cell(list(map(repr, x.tolist())))]
+    a = np.abs(x)
+    normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
+    everywhere = bool(normal.all())
+    G, e, ok = shortest(a if everywhere else np.where(normal, a, 1.0))
+    zero = None if everywhere else a == 0
+    if zero is not None and zero.any():
+        G[zero], e[zero] = 0, 0
+    w, nd = _digits(G)
+    key = e * 18
+    key += nd
+    key -= _E_LO * 18
+    body_key, length, lead_z, suffix_row, suffixes = _layout_tables()
+    cells = [(_body(w, body_key[key]), int(length[key].max()))]
+    neg = np.signbit(x)
+    z = lead_z[key]
+    zmax = int(z.max())
+    if zmax or neg.any():
+        cells.insert(0, ([_lead_table()[z + 5 * neg]], int(neg.any()) + zmax + (zmax > 0)))
+    row = suffix_row[key]
+    if row.max() >= 0:
+        cells.append(([suffixes[row]], 5 if e.min() <= -100 or e.max() >= 100 else 4))
+    bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
+    if bad.size:
+        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x)
+    return cells
+
+
+def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray) -> None:
+    """Rows ``bad`` written by ``repr`` itself, into the digits cell ``cells[i]`` (the others cleared there)."""
+    texts = list(map(repr, x[bad].tolist()))
+    for words, _ in cells:
+        for col in words:
+            col[bad] = 0
+    body, width = cells[i]
+    for col, text in zip(body, text_cell(texts, 3)[0]):
+        col[bad] = text
+    cells[i] = (body, max(width, max(map(len, texts))))
+
+
+_POW10 = 10 ** np.arange(17, dtype=np.int64)
+
+
+def int_cells(a: np.ndarray) -> list:
+    """The text of every element of an integer array, as ``str(int(v))``, as cells (see :func:`float_cells`)."""
+    a = np.asarray(a, dtype=np.int64).ravel()
+    m = np.abs(a)
+    if not a.size or m.max() >= 10**16:
+        return [text_cell(list(map(str, a.tolist())))]
+    nd = np.searchsorted(_POW10, m, side="right").clip(1)  # digits
+    w, _ = _digits(m * _POW10[17 - nd])
+    cells = [(_body(w, nd + 17 * 19), int(nd.max()))]
+    neg = a < 0
+    if neg.any():
+        cells.insert(0, ([np.where(neg, ord("-"), 0).astype(np.uint64)], 1))
+    return cells

@@ -1,0 +1,100 @@
+"""Rows of text from columns, without a Python loop over the rows: the CSV and JSON-lines batch writers.
+
+A *cell* is the text of one column for every row: ``(words, width)``, ``k``
+arrays of little-endian uint64 (the ``j``-th holding characters ``8j`` to
+``8j + 7`` of each row, NUL after the row's text) and the bytes any row uses
+(:func:`dustmap.io.floatfmt.float_cells` for floats, :func:`code_cell` for
+names and booleans, :func:`~dustmap.io.floatfmt.int_cells` for integers); or
+a constant ``bytes`` written in every row.  :func:`join_rows` lays the cells
+side by side, each ``width`` bytes wide, and keeps the non-NUL bytes in order:
+the rows, one after another.  Text written this way must not contain NUL (CSV
+and JSON text from dustmap never does).
+
+Work is done :data:`ROWS_PER_PASS` rows at a time, so the temporary arrays
+stay in the processor's cache.
+"""
+
+from __future__ import annotations
+
+import functools
+import io
+
+import numpy as np
+
+from .floatfmt import float_cells, text_cell
+
+__all__ = ["ROWS_PER_PASS", "code_cell", "column_cells", "csv_rows", "join_rows", "write_bytes"]
+
+#: Rows formatted together (a few MB of temporaries).
+ROWS_PER_PASS = 8192
+
+
+@functools.lru_cache(maxsize=256)
+def _name_table(names: tuple[str, ...]):
+    """The names as a cell of one row each."""
+    return text_cell(list(names) or [""])
+
+
+def code_cell(codes: np.ndarray, names: tuple[str, ...]):
+    """The cell of ``names[code]`` for integer codes (code -1: the last name)."""
+    words, width = _name_table(tuple(names))
+    codes = np.asarray(codes, dtype=np.intp)
+    return [w[codes] for w in words], width
+
+
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None) -> list:
+    """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``."""
+    if legend is not None:
+        return [code_cell(values, legend)]
+    if values.dtype.kind == "b":
+        return [code_cell(values, ("false", "true"))]
+    return float_cells(values)
+
+
+def _constant(c: bytes):
+    """A constant as one row of words (broadcast to every row) and its width."""
+    k = -(-len(c) // 8)
+    return list(np.frombuffer(c.ljust(8 * k, b"\0"), "<u8")), len(c)
+
+
+def join_rows(cells: list, n: int) -> bytes:
+    """The rows of ``cells`` (of ``n`` rows each, or constant ``bytes``), joined."""
+    merged: list = []
+    for c in cells:  # adjacent constants as one
+        if isinstance(c, bytes) and merged and isinstance(merged[-1], bytes):
+            merged[-1] += c
+        elif not isinstance(c, bytes) or c:
+            merged.append(c)
+    merged = [_constant(c) if isinstance(c, bytes) else c for c in merged]
+    stride = sum(width for _, width in merged) + 8  # 8 NUL bytes of slack at the end of each row
+    big = np.empty((n, stride), dtype=np.uint8)
+    big[:, stride - 8 :] = 0
+    pos = 0
+    for words, width in merged:  # left to right: each word's NUL tail is overwritten by the next cell
+        for j in range(-(-width // 8)):
+            view = np.ndarray((n,), dtype="<u8", buffer=big, offset=pos + 8 * j, strides=(stride,))
+            view[...] = words[j]
+        pos += width
+    return big.tobytes().translate(None, b"\0")
+
+
+def csv_rows(columns: list, lo: int, hi: int) -> bytes:
+    """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
+    cells: list = []
+    for col in columns:
+        cells += column_cells(col.values[lo:hi], col.legend)
+        cells.append(b",")
+    cells[-1] = b"\n"
+    return join_rows(cells, hi - lo)
+
+
+def write_bytes(fh, data: bytes) -> None:
+    """Write ASCII ``data`` to a text or binary file object."""
+    buffer = getattr(fh, "buffer", None)
+    if buffer is not None:
+        fh.flush()
+        buffer.write(data)
+    elif isinstance(fh, io.TextIOBase):
+        fh.write(data.decode("ascii"))
+    else:
+        fh.write(data)
