@@ -239,7 +239,7 @@ def exact_available() -> bool:
     try:
         from .textrows import join_rows
 
-        got = join_rows(float_cells(x, check=False) + [b"\n"], x.size).decode("ascii").split("\n")[:-1]
+        got = join_rows(float_cells(x, check=False, few=False) + [b"\n"], x.size).decode("ascii").split("\n")[:-1]
     except Exception:  # pragma: no cover - a numpy without what this needs
         return False
     return got == list(map(repr, x.tolist()))
@@ -333,7 +333,7 @@ def text_cell(texts: list, words: int = 0):
     return [m[:, j] for j in range(k)], width
 
 
-def float_cells(x: np.ndarray, check: bool = True) -> list:
+def float_cells(x: np.ndarray, check: bool = True, few: bool = True) -> list:
     """The text of every element of a float64 array, byte for byte ``repr(float(v))``, as cells.
 
     Parameters
@@ -342,6 +342,9 @@ def float_cells(x: np.ndarray, check: bool = True) -> list:
         1-D float64 values.
     check : bool
         Use ``repr`` for all if :func:`exact_available` says so (the check itself passes False).
+    few : bool
+        Look for a column of few distinct values (probabilities: mostly 0 and 1),
+        formatted once each (:func:`_few_values`).
 
     Returns
     -------
@@ -355,6 +358,10 @@ def float_cells(x: np.ndarray, check: bool = True) -> list:
     x = np.ascontiguousarray(x, dtype=np.float64).ravel()
     if x.size == 0 or (check and not exact_available()):
         return [text_cell(list(map(repr, x.tolist())))]
+    if few and x.size >= 64:
+        cell = _few_values(x)
+        if cell is not None:
+            return [cell]
     a = np.abs(x)
     normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
     everywhere = bool(normal.all())
@@ -380,6 +387,30 @@ def float_cells(x: np.ndarray, check: bool = True) -> list:
     if bad.size:
         _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x)
     return cells
+
+
+def _few_values(x: np.ndarray):
+    """The cell of a column where the first 64 values take at most 8 distinct values and the rest
+    mostly repeats them: each distinct value formatted once, gathered by row.  None if not such a column."""
+    bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
+    u = np.unique(bits[:64])
+    if u.size > 8:
+        return None
+    idx = np.searchsorted(u, bits)
+    np.minimum(idx, u.size - 1, out=idx)
+    miss = np.flatnonzero(u[idx] != bits)
+    if miss.size > x.size // 16:
+        return None
+    values = np.concatenate([u.view(np.float64), x[miss]])
+    if values.size < 256:  # repr is quicker than the set-up of the vectorized path
+        texts = list(map(repr, values.tolist()))
+    else:
+        from .textrows import join_rows
+
+        texts = bytes(join_rows(float_cells(values, few=False) + [b"\n"], values.size)).split(b"\n")[:-1]
+    idx[miss] = u.size + np.arange(miss.size)
+    words, width = text_cell(texts)
+    return [w[idx] for w in words], width
 
 
 def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray) -> None:

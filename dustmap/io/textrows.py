@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import functools
 import io
+import threading
 
 import numpy as np
 
@@ -57,8 +58,23 @@ def _constant(c: bytes):
     return list(np.frombuffer(c.ljust(8 * k, b"\0"), "<u8")), len(c)
 
 
-def join_rows(cells: list, n: int) -> bytes:
+_SCRATCH = threading.local()
+
+
+def _scratch(size: int) -> bytearray:
+    """A buffer of ``size`` bytes; a large one is kept (one per thread and size) and reused, not allocated per pass."""
+    if size < 1 << 16:
+        return bytearray(size)
+    buf = getattr(_SCRATCH, "buf", None)
+    if buf is None or len(buf) != size:
+        buf = _SCRATCH.buf = bytearray(size)
+    return buf
+
+
+def join_rows(cells: list, n: int) -> bytearray:
     """The rows of ``cells`` (of ``n`` rows each, or constant ``bytes``), joined."""
+    if n == 0:
+        return bytearray()
     merged: list = []
     for c in cells:  # adjacent constants as one
         if isinstance(c, bytes) and merged and isinstance(merged[-1], bytes):
@@ -67,18 +83,20 @@ def join_rows(cells: list, n: int) -> bytes:
             merged.append(c)
     merged = [_constant(c) if isinstance(c, bytes) else c for c in merged]
     stride = sum(width for _, width in merged) + 8  # 8 NUL bytes of slack at the end of each row
-    big = np.empty((n, stride), dtype=np.uint8)
-    big[:, stride - 8 :] = 0
+    buf = _scratch(n * stride)
+    big = np.frombuffer(buf, dtype=np.uint8).reshape(n, stride)
+    np.ndarray((n,), dtype="<u8", buffer=big, offset=stride - 8, strides=(stride,))[...] = 0
     pos = 0
     for words, width in merged:  # left to right: each word's NUL tail is overwritten by the next cell
         for j in range(-(-width // 8)):
             view = np.ndarray((n,), dtype="<u8", buffer=big, offset=pos + 8 * j, strides=(stride,))
             view[...] = words[j]
         pos += width
-    return big.tobytes().translate(None, b"\0")
+    del big
+    return buf.translate(None, b"\0")
 
 
-def csv_rows(columns: list, lo: int, hi: int) -> bytes:
+def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
     """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
     cells: list = []
     for col in columns:
@@ -88,7 +106,7 @@ def csv_rows(columns: list, lo: int, hi: int) -> bytes:
     return join_rows(cells, hi - lo)
 
 
-def write_bytes(fh, data: bytes) -> None:
+def write_bytes(fh, data) -> None:
     """Write ASCII ``data`` to a text or binary file object."""
     buffer = getattr(fh, "buffer", None)
     if buffer is not None:
