@@ -1,10 +1,14 @@
 """JSON text of many classification records at once: the batch path of ``dustmap classify --jsonl``.
 
 Produces exactly the text of ``json.dumps(record)`` for the records of
-:mod:`dustmap.io.records` (tested byte for byte), but column-wise: the
-numbers are formatted with :mod:`dustmap.io.textfmt`, and the ``outcomes``
-list, which depends only on the label codes, the probability and the breaking
-body, is rendered once per distinct combination with the record code itself.
+:mod:`dustmap.io.records` (tested byte for byte), column-wise and without a
+Python loop over the rows: numbers, names and booleans are cells of
+:mod:`dustmap.io.textrows` (floats by :mod:`dustmap.io.floatfmt`), joined
+into rows.  The leading meta keys, the same in every record, are put in
+after each newline (one ``bytes.replace``); the ``outcomes`` list is one of a
+few texts per pass (its probabilities are mostly 1.0; the other rows' texts
+are written one by one), its first :data:`HEAD_BYTES` bytes a cell and the
+rest, where there is more, spliced in at a marker byte (:func:`_splice`).
 """
 
 from __future__ import annotations
@@ -15,36 +19,19 @@ import numpy as np
 
 from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
-from .records import outcome_entries
-from .textfmt import bool_texts, code_texts, float_texts, int_texts
+from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
+from .floatfmt import float_cells, int_cells, text_cell
+from .textrows import ROWS_PER_PASS, code_cell, join_rows
 
-__all__ = ["classification_lines"]
+__all__ = ["classification_lines", "classification_jsonl"]
 
-
-def _outcome_texts(c) -> list[str]:
-    """The JSON text of each row's ``outcomes`` list, rendered once per distinct combination."""
-    lab, alt = np.ravel(c.label).astype(np.int64), np.ravel(c.alt_label).astype(np.int64)
-    g, ag = np.ravel(c.growth).astype(np.int64), np.ravel(c.alt_growth).astype(np.int64)
-    brk = np.ravel(c.breakup_is_target).astype(np.int64)
-    ctype = np.ravel(c.ctype).astype(np.int64)
-    p_u, p_inv = np.unique(np.ravel(c.p_label), return_inverse=True)
-    key = ((((lab + 1) * 16 + (alt + 1)) * 4 + (g + 1)) * 4 + (ag + 1)) * 2 + brk
-    key = (key * 8 + ctype) * p_u.size + p_inv.ravel()
-    u, first, inv = np.unique(key, return_index=True, return_inverse=True)
-    texts = [json.dumps(outcome_entries(c, int(i)), allow_nan=False) for i in first]
-    return np.array(texts, dtype=object)[inv.ravel()].tolist()
-
-
-def support_texts(c) -> list[str]:
-    """The JSON text of each row's ``"support"`` entry (as :func:`dustmap.maps.support.support_record`)."""
-    from ..maps.support import support
-
-    s = support(np.ravel(c.ctype), np.ravel(c.mp), np.ravel(c.v))
-    panel = code_texts(np.ravel(c.ctype), tuple(f'{{"panel": "{t}", ' for t in TYPES))
-    found = np.ravel(s.experiment) > 0
-    exp = np.where(found, np.array(int_texts(np.ravel(s.experiment)), dtype=object), "null").tolist()
-    dist = np.where(found, np.array(float_texts(np.where(found, np.ravel(s.distance_dex), 0.0)), dtype=object), "null").tolist()
-    return ["".join(t) for t in zip(panel, ['"experiment": '] * len(exp), exp, [', "distance_dex": '] * len(exp), dist, ["}"] * len(exp))]
+_MARK = b"\x01"  # where a spliced text goes (JSON text from json.dumps never holds a raw control byte)
+#: Bytes of an outcomes list written as a cell; a longer one's rest is spliced in.
+HEAD_BYTES = 128
+_B1 = LABELS.index("B1")
+_S4 = LABELS.index("S4")
+_YELLOW = GROWTH.index("yellow")
+_TYPES = tuple(f'"{t}"' for t in TYPES)
 
 
 def classification_lines(
@@ -65,42 +52,204 @@ def classification_lines(
     support : bool
         Add the ``"support"`` entry (``--support``).
     """
+    passes = classification_jsonl(c, start_row, meta_text, echo, support)
+    return b"\n".join(head + body for head, body in passes).decode("ascii").split("\n")
+
+
+def classification_jsonl(
+    c, start_row: int | None = None, meta_text: str | None = None, echo: bool = True, support: bool = False,
+    sep: bytes = b"\n",
+) -> list[tuple[bytes, memoryview]]:
+    """The records of :func:`classification_lines` as ASCII text, a few thousand at a time.
+
+    Returns
+    -------
+    list of (bytes, memoryview)
+        Per pass, ``head + body``: its records joined by ``sep`` (none after the last).
+    """
     n = int(np.size(c.ctype))
-    cols = []
-    head = "{" + (meta_text[1:-1] + ", " if meta_text else "")
-    if start_row is not None:
-        cols += [[head + '"row": '] * n, int_texts(np.arange(start_row, start_row + n)), [', "type": '] * n]
-    else:
-        cols += [[head + '"type": '] * n]
-    cols.append(code_texts(np.ravel(c.ctype), tuple(f'"{t}"' for t in TYPES)))
-    first = np.ravel(c.first_is_projectile).astype(bool)
+    head = "{" + (meta_text[1:-1] + ", " if meta_text else "") + ('"row": ' if start_row is not None else '"type": ')
+    head = head.encode("ascii")
+    passes = []
+    for lo in range(0, n, ROWS_PER_PASS):
+        hi = min(lo + ROWS_PER_PASS, n)
+        cols = _Cols(c, lo, hi)
+        cell, tails = _outcomes(cols)
+        rows = join_rows(_row_cells(cols, None if start_row is None else start_row + lo, echo, support, cell), hi - lo)
+        text = _splice(rows, tails).replace(b"\n", sep + head)  # the next record's head after each
+        passes.append((head, memoryview(text)[: len(text) - len(sep) - len(head)]))
+    return passes
+
+
+class _Cols:
+    """Rows ``lo:hi`` of the arrays of a Classification that the records use."""
+
+    _NAMES = ("ctype", "mp", "mt", "phip", "phit", "v", "first_is_projectile", "label", "alt_label", "p_label",
+              "growth", "alt_growth", "breakup_is_target")
+
+    def __init__(self, c, lo: int, hi: int):
+        for name in self._NAMES:
+            setattr(self, name, np.ravel(getattr(c, name))[lo:hi])
+        self.p_frag = float(c.p_frag)
+        self.n = hi - lo
+
+
+def _row_cells(c: _Cols, row0: int | None, echo: bool, support: bool, outcomes) -> list:
+    """The cells of a record after its leading meta keys, with ``outcomes`` the cell of the outcomes lists."""
+    first = c.first_is_projectile.astype(bool)
+    cells: list = []
+    if row0 is not None:
+        cells += int_cells(np.arange(row0, row0 + c.n)) + [b', "type": ']
+    cells.append(code_cell(c.ctype, _TYPES))
     if echo:
-        cols += _echo(c, first)
+        cells += _echo_cells(c, first)
     else:
-        cols += [[', "first_is_projectile": '] * n, bool_texts(first)]
-    cols += [[', "in_model_domain": '] * n, bool_texts(np.ravel(in_model_domain(c.mp, c.mt, c.v)))]
+        cells += [b', "first_is_projectile": ', code_cell(first, ("false", "true"))]
+    cells += [b', "in_model_domain": ', code_cell(in_model_domain(c.mp, c.mt, c.v), ("false", "true"))]
     if support:  # where the records put it: before the outcomes
-        cols += [[', "support": '] * n, support_texts(c)]
-    cols += [[', "outcomes": '] * n, _outcome_texts(c), ["}"] * n]
-    return list(map("".join, zip(*cols)))
+        cells += [b', "support": {"panel": ', code_cell(c.ctype, _TYPES)] + _support_cells(c) + [b"}"]
+    cells += [b', "outcomes": ', outcomes, b"}\n"]
+    return cells
 
 
-def _echo(c, first: np.ndarray) -> list[list[str]]:
-    """The text columns of ``v``, ``first_is_projectile``, ``input``, ``projectile`` and ``target``."""
-    n = first.size
-    mp, mt, fp, ft, v = (np.array(float_texts(np.ravel(x)), dtype=object) for x in (c.mp, c.mt, c.phip, c.phit, c.v))
-    m1, m2 = np.where(first, mp, mt).tolist(), np.where(first, mt, mp).tolist()
-    f1, f2 = np.where(first, fp, ft).tolist(), np.where(first, ft, fp).tolist()
-    v = v.tolist()
-    bp = np.where(first, "1", "2").tolist()
-    bt = np.where(first, "2", "1").tolist()
-
-    def lit(s):
-        return [s] * n
-
+def _echo_cells(c: _Cols, first: np.ndarray) -> list:
+    """``v``, ``first_is_projectile``, ``input``, ``projectile`` and ``target``: each number formatted once."""
+    mp, mt, fp, ft, v = (_slots(float_cells(x)) for x in (c.mp, c.mt, c.phip, c.phit, c.v))
+    m1, m2 = _select(first, mp, mt), _select(first, mt, mp)
+    f1, f2 = _select(first, fp, ft), _select(first, ft, fp)
     return [
-        lit(', "v": '), v, lit(', "first_is_projectile": '), bool_texts(first),
-        lit(', "input": {"m1": '), m1, lit(', "m2": '), m2, lit(', "v": '), v, lit(', "phi1": '), f1, lit(', "phi2": '), f2,
-        lit('}, "projectile": {"body": '), bp, lit(', "mass": '), mp.tolist(), lit(', "phi": '), fp.tolist(),
-        lit('}, "target": {"body": '), bt, lit(', "mass": '), mt.tolist(), lit(', "phi": '), ft.tolist(), lit("}"),
+        b', "v": ', *v, b', "first_is_projectile": ', code_cell(first, ("false", "true")),
+        b', "input": {"m1": ', *m1, b', "m2": ', *m2, b', "v": ', *v, b', "phi1": ', *f1, b', "phi2": ', *f2,
+        b'}, "projectile": {"body": ', code_cell(first, ("2", "1")), b', "mass": ', *mp, b', "phi": ', *fp,
+        b'}, "target": {"body": ', code_cell(first, ("1", "2")), b', "mass": ', *mt, b', "phi": ', *ft, b"}",
     ]
+
+
+def _slots(cells: list) -> list:
+    """Float cells as exactly three (sign and lead, digits, exponent; 1, 3 and 1 words; width 0 if unused)."""
+    n = cells[0][0][0].size
+    zero = np.zeros(n, dtype=np.uint64)
+    if len(cells) == 1 or len(cells[0][0]) > 1:  # no lead
+        cells = [([zero], 0)] + cells
+    if len(cells) == 2:
+        cells = cells + [([zero], 0)]
+    words, width = cells[1]
+    return [cells[0], (list(words) + [zero] * (3 - len(words)), width), cells[2]]
+
+
+def _select(mask: np.ndarray, a: list, b: list) -> list:
+    """Cells of ``a`` where ``mask``, else of ``b`` (both from :func:`_slots`)."""
+    return [([np.where(mask, wa, wb) for wa, wb in zip(ca[0], cb[0])], max(ca[1], cb[1])) for ca, cb in zip(a, b)]
+
+
+def _support_cells(c: _Cols) -> list:
+    """``"experiment": N, "distance_dex": D`` of the nearest Table 1 box (``null`` for both without one)."""
+    from ..maps.support import support
+
+    s = support(c.ctype, c.mp, c.v)
+    found = np.ravel(s.experiment) > 0
+    exp = _null_where(int_cells(np.ravel(s.experiment)), ~found)
+    dist = _null_where(float_cells(np.where(found, np.ravel(s.distance_dex), 0.0)), ~found)
+    return [b', "experiment": ', *exp, b', "distance_dex": ', *dist]
+
+
+def _null_where(cells: list, mask: np.ndarray) -> list:
+    """The cells with ``null`` in the rows of ``mask``."""
+    if not mask.any():
+        return cells
+    cells = [([np.where(mask, 0, w) for w in words], width) for words, width in cells]
+    words, width = cells[0]
+    words[0] = np.where(mask, np.frombuffer(b"null\0\0\0\0", "<u8")[0], words[0])
+    cells[0] = (words, max(width, 4))
+    return cells
+
+
+def _splice(rows: bytes, tails: list[bytes]) -> bytes:
+    """The rows with each marker replaced by the next of ``tails``."""
+    if not tails:
+        return rows
+    pieces = rows.split(_MARK)
+    joined = [b""] * (2 * len(pieces) - 1)
+    joined[0::2] = pieces
+    joined[1::2] = tails
+    return b"".join(joined)
+
+
+# ---------------------------------------------------------------------------
+# the outcomes list
+# ---------------------------------------------------------------------------
+def _entry_texts() -> tuple[list[bytes], list[bytes]]:
+    """Per entry kind, the text before and after its probability: kinds ``label * 3 + growth``
+    (no variant), then 27 + ``breakup_is_target`` (the B1 breakup variant)."""
+    pre, post = [], []
+    for label in LABELS:
+        for g, growth in enumerate(GROWTH):
+            desc = DESCRIPTIONS[label]
+            if label == "S4" and growth == "yellow":  # as records._entry
+                desc = "fragmentation of the projectile without mass transfer (target mass conserved)"
+            pre.append(json.dumps({"label": label})[:-1] + ', "probability": ')
+            post.append(", " + json.dumps({"growth": growth, "variant": None, "description": desc})[1:])
+    for target in (False, True):
+        pre.append('{"label": "B1", "probability": ')
+        breakup = {"growth": "red" if target else "yellow", "variant": "breakup", "description": DESCRIPTIONS["B1"],
+                   "breaks": "target" if target else "projectile"}
+        post.append(", " + json.dumps(breakup)[1:])
+    return [s.encode("ascii") for s in pre], [s.encode("ascii") for s in post]
+
+
+_PRE, _POST = _entry_texts()
+
+
+def _entries(c: _Cols):
+    """The candidate entries of every row, as :meth:`Classification.outcomes` lists them before filtering
+    and sorting: kinds and probabilities, shape (n, 4) (primary, its breakup part, alternative, its breakup part)."""
+    pf = c.p_frag
+    lab, alt = c.label.astype(np.int64), c.alt_label.astype(np.int64)
+    pl = c.p_label.astype(np.float64)
+    brk = 27 + c.breakup_is_target.astype(np.int64)
+    p_alt = np.where(alt >= 0, 1.0 - pl, 0.0)
+    split1, split2 = (lab == _B1) & (pf > 0), (alt == _B1) & (pf > 0)
+    kind = np.stack([lab * 3 + c.growth, brk, alt * 3 + c.alt_growth, brk], axis=1)
+    prob = np.stack([
+        np.where(split1, pl * (1.0 - pf), pl), np.where(split1, pl * pf, 0.0),
+        np.where(split2, p_alt * (1.0 - pf), p_alt), np.where(split2, p_alt * pf, 0.0),
+    ], axis=1)
+    return kind, prob
+
+
+def _outcomes(c: _Cols):
+    """The outcomes lists of the rows: a cell of their first :data:`HEAD_BYTES` bytes (and a marker where
+    there is more) and the rest of each longer one, in row order."""
+    code, texts = _outcome_codes(c)
+    heads = [t if len(t) <= HEAD_BYTES else t[:HEAD_BYTES] + _MARK for t in texts]
+    words, width = text_cell(heads)
+    cell = ([w[code] for w in words], width)
+    long = np.array([len(t) > HEAD_BYTES for t in texts])
+    rows = np.flatnonzero(long[code])
+    tails = np.array([t[HEAD_BYTES:] for t in texts], dtype=object)[code[rows]].tolist() if rows.size else []
+    return cell, tails
+
+
+def _outcome_codes(c: _Cols):
+    """Each row's outcomes list as a code into a list of texts: 0..80 for the lists of probability-1.0
+    collisions (``kind + 27 * s``, ``s`` 0 or, for a split B1, 1 + breakup_is_target), then one per other row."""
+    kind, prob = _entries(c)
+    pf = c.p_frag
+    split = (prob[:, 1] > 0) | ((c.label == _B1) & (pf > 0))
+    code = kind[:, 0] + 27 * np.where(split, 1 + c.breakup_is_target.astype(np.int64), 0)
+    plain = c.p_label == 1.0
+    texts = [b""] * 81
+    for k in np.unique(code[plain]).tolist():
+        i = int(np.flatnonzero(plain & (code == k))[0])
+        texts[k] = _outcome_text(kind[i].tolist(), prob[i].tolist())
+    other = np.flatnonzero(~plain)
+    code = np.where(plain, code, 0)
+    code[other] = 81 + np.arange(other.size)
+    texts += [_outcome_text(kind[i].tolist(), prob[i].tolist()) for i in other.tolist()]
+    return code, texts
+
+
+def _outcome_text(kinds: list[int], probs: list[float]) -> bytes:
+    """One outcomes list: the entries of positive probability, most probable first (stable)."""
+    order = sorted((j for j in range(4) if probs[j] > 0), key=lambda j: -probs[j])
+    return b"[" + b", ".join(_PRE[kinds[j]] + repr(probs[j]).encode("ascii") + _POST[kinds[j]] for j in order) + b"]"

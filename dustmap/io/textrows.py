@@ -113,6 +113,6 @@ def write_bytes(fh, data) -> None:
         fh.flush()
         buffer.write(data)
     elif isinstance(fh, io.TextIOBase):
-        fh.write(data.decode("ascii"))
+        fh.write(bytes(data).decode("ascii"))
     else:
         fh.write(data)

@@ -72,19 +72,21 @@ class BatchSpec:
             cols += support_columns(result if self.kind == "classify" else result.classification)
         return cols
 
-    def json_lines(self, chunk: Chunk, result) -> list[str]:
-        """The JSON text of each row's record (with the meta keys and the row number)."""
+    def json_text(self, chunk: Chunk, result, sep: bytes) -> list:
+        """The JSON text of the rows' records (with the meta keys and the row number) joined by ``sep``, in pieces."""
         if self.kind == "classify":
-            from .jsonlines import classification_lines
+            from .jsonlines import classification_jsonl
 
-            return classification_lines(result, chunk.start, meta_json(self.kind, self.params), self.echo, self.support)
+            meta_text = meta_json(self.kind, self.params)
+            passes = classification_jsonl(result, chunk.start, meta_text, self.echo, self.support, sep)
+            return [p for head, body in passes for p in (sep, head, body)][1:]
         from .records import outcome_record
 
         m = self.meta(table=False)
-        return [
+        return [sep.decode().join(
             json.dumps(outcome_record(result, self.params, i, m, chunk.start + i, self.echo, self.support), allow_nan=False)
             for i in range(len(chunk))
-        ]
+        ).encode("ascii")]
 
 
 _SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".jsonl": "jsonl", ".ndjson": "jsonl", ".npz": "npz"}
@@ -170,14 +172,18 @@ class JsonWriter(_Writer):
         self.n = 0
 
     def write(self, chunk, result):
-        rows = self.spec.json_lines(chunk, result)
-        if not rows:
+        from .textrows import write_bytes
+
+        if not len(chunk):
             return
+        pieces = self.spec.json_text(chunk, result, b"\n" if self.lines else b",\n")
+        if not self.lines:  # the records, one a line, separated by commas
+            write_bytes(self.fh, b"[\n" if self.n == 0 else b",\n")
+        for piece in pieces:
+            write_bytes(self.fh, piece)
         if self.lines:
-            self.fh.write("\n".join(rows) + "\n")
-        else:
-            self.fh.write(("[\n" if self.n == 0 else ",\n") + ",\n".join(rows))
-        self.n += len(rows)
+            write_bytes(self.fh, b"\n")
+        self.n += len(chunk)
 
     def close(self):
         if not self.lines:

@@ -4,7 +4,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from dustmap.io import floatfmt
@@ -89,7 +89,9 @@ def test_any_floats_are_written_as_repr(values):
 @given(st.integers(min_value=-(2**53), max_value=2**53), st.integers(min_value=-340, max_value=300))
 def test_integers_times_powers_of_ten(m, k):
     # short decimals (m * 10**k, rounded once): the 15-digit path; their neighbours need 16-17 digits
-    v = float(Fraction(m) * Fraction(10) ** k)
+    exact = Fraction(m) * Fraction(10) ** k
+    assume(abs(exact) < 1.7e308)
+    v = float(exact)
     assert_repr([v, np.nextafter(v, np.inf), np.nextafter(v, -np.inf)])
 
 
