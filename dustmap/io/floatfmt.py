@@ -81,7 +81,8 @@ def _pow10_parts(s: int) -> tuple[int, float, float, float]:
 def _tables():
     """The constant tables: powers of ten by ``s = 16 - e``, 4-digit groups, their trailing zeros."""
     parts = np.array([_pow10_parts(s) for s in range(16 - _E_HI, 16 - _E_LO + 1)])
-    pow10 = (parts[:, 0].astype(np.int32), np.ascontiguousarray(parts[:, 1:]))  # t; mh_hi, mh_lo, ml
+    t, hi, lo, ml = (np.ascontiguousarray(parts[:, j]) for j in range(4))
+    pow10 = (t.astype(np.int32), hi, lo, hi + lo, ml)  # 10**s = 2**t * (hi + lo + ml)
     groups = np.array([f"{v:04d}" for v in range(10_000)], dtype="S4").view("<u4").astype(np.uint64)
     tz = np.array([4 - len(f"{v:04d}".rstrip("0")) for v in range(10_000)], dtype=np.int64)
     return pow10, groups, tz
@@ -89,20 +90,20 @@ def _tables():
 
 @functools.lru_cache(maxsize=None)
 def _layout_tables():
-    """By ``(e - _E_LO) * 18 + nd`` (exponent, significant digits): the body key ``dot * 19 + length``,
-    the lead ``z`` (``0.000`` before the digits), the row of the exponent suffix (-1: none); and the suffixes."""
+    """By ``(e - _E_LO) * 18 + nd`` (exponent, significant digits): the body key ``dot * 25 + length``,
+    its length, the zeros ``z`` put before the digits (``0.00123``: the digits ``000123``, the point
+    after the first), the row of the exponent suffix (-1: none)."""
     e = np.repeat(np.arange(_E_LO, _E_HI + 1), 18)
     nd = np.tile(np.arange(18), _E_HI - _E_LO + 1)
     pos = (e >= 0) & (e < 16)
     small = (e >= -4) & (e < 0)
     expo = ~(pos | small)
-    dot_e = expo & (nd > 1)
-    dot = np.where(pos, e, np.where(dot_e, 0, 17))
-    length = np.where(pos, np.maximum(nd, e + 2) + 1, nd + dot_e).clip(0, 18)
     z = np.where(small, -e, 0)
-    suffix_row = np.where(expo, e - _E_LO, -1)
-    suffixes = _words([f"e{v:+03d}" for v in range(_E_LO, _E_HI + 1)] + [""])  # the last: none
-    return (dot * 19 + length).astype(np.int64), length.astype(np.int64), z.astype(np.int64), suffix_row, suffixes
+    dot_e = expo & (nd > 1)
+    dot = np.where(pos, e, np.where(dot_e | small, 0, 17))
+    length = np.where(pos, np.maximum(nd, e + 2) + 1, nd + dot_e + np.where(small, z + 1, 0)).clip(0, 24)
+    suffix_row = np.where(expo, e - _E_LO, -1)  # -1: none
+    return (dot * 25 + length).astype(np.int64), length.astype(np.int64), z.astype(np.int64), suffix_row
 
 
 def _words(texts: list[str]) -> np.ndarray:
@@ -112,28 +113,30 @@ def _words(texts: list[str]) -> np.ndarray:
 
 def _scaled(a: np.ndarray, e: np.ndarray):
     """``y = a * 10**(16 - e)`` as an integer part ``M`` (int64) and a fraction ``0 <= f < 1``."""
-    t, parts = _tables()[0]
+    t, m_hi, m_lo, mh, ml = _tables()[0]
     i = _E_HI - e  # the row of s = 16 - e
-    m = np.take(parts, i, axis=0)
-    m_hi, m_lo, ml = m[:, 0], m[:, 1], m[:, 2]
     a2 = np.ldexp(a, t[i])  # exact: about 1e16
-    p = m_hi + m_lo
+    hi, lo = m_hi[i], m_lo[i]
+    p = mh[i]
     p *= a2
     a_hi = a2 * _SPLIT
     a_lo = a_hi - a2
     a_hi -= a_lo  # the high half of a2 (Veltkamp)
     np.subtract(a2, a_hi, out=a_lo)
-    r = a_hi * m_hi  # Dekker: ((a_hi*m_hi - p) + a_hi*m_lo + a_lo*m_hi) + a_lo*m_lo, exactly a2*mh - p
+    r = a_hi * hi  # Dekker: ((a_hi*m_hi - p) + a_hi*m_lo + a_lo*m_hi) + a_lo*m_lo, exactly a2*mh - p
     r -= p
-    tmp = a_hi * m_lo
-    r += tmp
-    r += np.multiply(a_lo, m_hi, out=tmp)
-    r += np.multiply(a_lo, m_lo, out=tmp)
-    r += np.multiply(a2, ml, out=tmp)
+    a_hi *= lo
+    r += a_hi
+    hi *= a_lo
+    r += hi
+    a_lo *= lo
+    r += a_lo
+    a2 *= ml[i]
+    r += a2
     fl = np.floor(r)
+    r -= fl
     M = p.astype(np.int64)
     M += fl.astype(np.int64)
-    r -= fl
     return M, r
 
 
@@ -166,12 +169,12 @@ def _grid(M, f, D: int):
     c *= D
     R = M - c
     R = R + f  # in [0, D)
-    up = R >= 0.5 * D
-    np.add(c, D, out=c, where=up)
+    below = R < 0.5 * D
+    c = np.where(below, c, c + D)
     R -= 0.5 * D
     np.abs(R, out=R)
     np.subtract(0.5 * D, R, out=R)
-    return R, c, ~up
+    return R, c, below
 
 
 def _limits(h: np.ndarray, pow2, below):
@@ -205,27 +208,36 @@ def shortest(a: np.ndarray):
     h /= (mant | _ONE).view(np.float64)  # half the gap above, in units of M
     pow2 = mant == 0  # a power of two: the gap below is half the gap above
     pow2 = pow2 if pow2.any() else None
+    if pow2 is None:
+        h_ok = h - DELTA
+        h_no = h + DELTA
     d15, G, below = _grid(M, f, 100)
-    ok15, no15 = _limits(h, pow2, below)
-    ok = d15 < ok15
+    if pow2 is not None:
+        h_ok, h_no = _limits(h, pow2, below)
+    ok = d15 < h_ok
+    more = d15 > h_no
     d16, G16, below = _grid(M, f, 10)
-    ok16, no16 = _limits(h, pow2, below)
-    more = d15 > no15
-    take16 = more & (d16 < ok16) & (d16 < 5.0 - DELTA)  # and not a near-tie
-    t = np.abs(f - 0.5)
-    ok17 = _limits(h, pow2, f < 0.5)[0]
-    take17 = more & (d16 > no16) & (0.5 - t < ok17) & (t > DELTA)
+    if pow2 is not None:
+        h_ok, h_no = _limits(h, pow2, below)
+    take16 = (d16 < h_ok) & (d16 < 5.0 - DELTA)  # and not a near-tie
+    take16 &= more
+    t = f - 0.5
+    np.abs(t, out=t)
+    if pow2 is not None:
+        h_ok = _limits(h, pow2, f < 0.5)[0]
+    take17 = (0.5 - t < h_ok) & (t > DELTA) & (d16 > h_no)
+    take17 &= more
     if pow2 is not None:
         take17 &= ~pow2  # next to a power of two another 16-digit string may read back
     ok |= take16
     ok |= take17
-    np.copyto(G, G16, where=take16)
-    np.copyto(G, M, where=take17)
-    np.add(G, 1, out=G, where=take17 & (f >= 0.5))
+    G17 = np.floor(f + 0.5).astype(np.int64)
+    G17 += M
+    G = np.where(take16, G16, np.where(take17, G17, G))
     if bad is not None:
         ok &= ~bad
-    top = G == 10**17  # rounded up to the next power of ten
-    if top.any():
+    if M.max() >= 10**17 - 100:  # rounded up to the next power of ten
+        top = G == 10**17
         G[top] = 10**16
         e += top
     return G, e, ok
@@ -286,13 +298,13 @@ def _digits(G: np.ndarray):
 
 @functools.lru_cache(maxsize=None)
 def _body_masks() -> np.ndarray:
-    """Per ``dot * 19 + length``: the byte masks (3 words each) of the digits before the point,
-    of the digits after it (shifted by one byte), and the point itself: shape ``(3, 3, 18 * 19)``."""
-    out = np.zeros((3, 18 * 19, 24), dtype=np.uint8)
+    """Per ``dot * 25 + length``: the byte masks (3 words each) of the digits before the point,
+    of the digits after it (shifted by one byte), and the point itself: shape ``(3, 3, 18 * 25)``."""
+    out = np.zeros((3, 18 * 25, 24), dtype=np.uint8)
     u = np.arange(24)
     for dot in range(18):
-        for length in range(19):
-            k = dot * 19 + length
+        for length in range(25):
+            k = dot * 25 + length
             out[0, k] = np.where((u <= dot) & (u < length), 0xFF, 0)
             out[1, k] = np.where((u >= dot + 2) & (u < length), 0xFF, 0)
             out[2, k] = np.where((u == dot + 1) & (u < length), _DOT, 0)
@@ -318,10 +330,19 @@ def _body(w: tuple, k: np.ndarray) -> list:
     return out
 
 
-@functools.lru_cache(maxsize=None)
-def _lead_table() -> np.ndarray:
-    """Words per ``neg * 5 + z``: the sign and, for ``z > 0``, the ``0.`` and zeros before the digits."""
-    return _words([s + ("0." + "0" * (z - 1) if z else "") for s in ("", "-") for z in range(5)])
+def _zeros_before(w: tuple, z: np.ndarray) -> tuple:
+    """The digit words with ``z`` (0 to 4) zeros put before the digits (a shift by ``z`` bytes)."""
+    s = z.astype(np.uint64)
+    s <<= np.uint64(3)  # bits
+    back = np.uint64(64) - s  # shifting by 64 gives 0
+    w0, w1, w2 = w
+    w2 = (w2 << s) | (w1 >> back)
+    w1 = (w1 << s) | (w0 >> back)
+    w0 = (w0 << s) | _ZEROS[z]
+    return w0, w1, w2
+
+
+_ZEROS = np.array([int.from_bytes(b"0" * z, "little") for z in range(5)], dtype=np.uint64)
 
 
 def text_cell(texts: list, words: int = 0):
@@ -333,7 +354,7 @@ def text_cell(texts: list, words: int = 0):
     return [m[:, j] for j in range(k)], width
 
 
-def float_cells(x: np.ndarray, check: bool = True, few: bool = True) -> list:
+def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes = b"") -> list:
     """The text of every element of a float64 array, byte for byte ``repr(float(v))``, as cells.
 
     Parameters
@@ -345,21 +366,24 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True) -> list:
     few : bool
         Look for a column of few distinct values (probabilities: mostly 0 and 1),
         formatted once each (:func:`_few_values`).
+    sep : bytes
+        Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
 
     Returns
     -------
     list of (list of ndarray, int)
-        One to three cells ``(words, width)`` (sign and leading ``0.000``,
-        digits, exponent): ``words`` ``k`` arrays of little-endian uint64, the
-        ``j``-th holding characters ``8j`` to ``8j + 7`` of each row, NUL after
-        the row's text; ``width`` the bytes any row uses (at most ``8 * k``).
-        Element ``i``'s text is the non-NUL bytes of row ``i`` of the cells, in order.
+        One to three cells ``(words, width)`` (sign, digits, exponent and
+        ``sep``; or a constant ``sep``): ``words`` ``k``
+        arrays of little-endian uint64, the ``j``-th holding characters ``8j``
+        to ``8j + 7`` of each row, NUL after the row's text; ``width`` the bytes
+        any row uses (at most ``8 * k``).  Element ``i``'s text is the non-NUL
+        bytes of row ``i`` of the cells, in order.
     """
     x = np.ascontiguousarray(x, dtype=np.float64).ravel()
     if x.size == 0 or (check and not exact_available()):
-        return [text_cell(list(map(repr, x.tolist())))]
+        return [text_cell([repr(v).encode() + sep for v in x.tolist()])]
     if few and x.size >= 64:
-        cell = _few_values(x)
+        cell = _few_values(x, sep)
         if cell is not None:
             return [cell]
     a = np.abs(x)
@@ -373,29 +397,40 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True) -> list:
     key = e * 18
     key += nd
     key -= _E_LO * 18
-    body_key, length, lead_z, suffix_row, suffixes = _layout_tables()
+    body_key, length, lead_z, suffix_row = _layout_tables()
+    z = lead_z[key]
+    if z.max():
+        w = _zeros_before(w, z)
     cells = [(_body(w, body_key[key]), int(length[key].max()))]
     neg = np.signbit(x)
-    z = lead_z[key]
-    zmax = int(z.max())
-    if zmax or neg.any():
-        cells.insert(0, ([_lead_table()[z + 5 * neg]], int(neg.any()) + zmax + (zmax > 0)))
+    if neg.any():
+        cells.insert(0, ([np.where(neg, np.uint64(ord("-")), np.uint64(0))], 1))
     row = suffix_row[key]
     if row.max() >= 0:
-        cells.append(([suffixes[row]], 5 if e.min() <= -100 or e.max() >= 100 else 4))
+        cells.append(([_suffixes(sep)[row]], (5 if e.min() <= -100 or e.max() >= 100 else 4) + len(sep)))
     bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
     if bad.size:
-        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x)
+        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x, sep)
+    if sep and len(cells[-1][0]) == 3:  # no exponent cell to carry it
+        cells.append(sep)
     return cells
 
 
-def _few_values(x: np.ndarray):
+@functools.lru_cache(maxsize=None)
+def _suffixes(sep: bytes) -> np.ndarray:
+    """Words of the exponent suffixes (by ``e - _E_LO``) followed by ``sep``; the last row: ``sep`` alone."""
+    return _words([f"e{v:+03d}".encode() + sep for v in range(_E_LO, _E_HI + 1)] + [sep])
+
+
+def _few_values(x: np.ndarray, sep: bytes = b""):
     """The cell of a column where the first 64 values take at most 8 distinct values and the rest
-    mostly repeats them: each distinct value formatted once, gathered by row.  None if not such a column."""
+    mostly repeats them: each distinct value formatted once (``sep`` after it), gathered by row.
+    None if not such a column."""
     bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
-    u = np.unique(bits[:64])
-    if u.size > 8:
+    head = set(bits[:64].tolist())
+    if len(head) > 8:
         return None
+    u = np.array(sorted(head), dtype=np.int64)
     idx = np.searchsorted(u, bits)
     np.minimum(idx, u.size - 1, out=idx)
     miss = np.flatnonzero(u[idx] != bits)
@@ -403,22 +438,26 @@ def _few_values(x: np.ndarray):
         return None
     values = np.concatenate([u.view(np.float64), x[miss]])
     if values.size < 256:  # repr is quicker than the set-up of the vectorized path
-        texts = list(map(repr, values.tolist()))
+        texts = [repr(v).encode() + sep for v in values.tolist()]
     else:
         from .textrows import join_rows
 
         texts = bytes(join_rows(float_cells(values, few=False) + [b"\n"], values.size)).split(b"\n")[:-1]
+        texts = [t + sep for t in texts]
     idx[miss] = u.size + np.arange(miss.size)
     words, width = text_cell(texts)
     return [w[idx] for w in words], width
 
 
-def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray) -> None:
-    """Rows ``bad`` written by ``repr`` itself, into the digits cell ``cells[i]`` (the others cleared there)."""
+def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray, sep: bytes) -> None:
+    """Rows ``bad`` written by ``repr`` itself, into the digits cell ``cells[i]`` (the others cleared
+    there, but for ``sep`` in an exponent cell)."""
     texts = list(map(repr, x[bad].tolist()))
     for words, _ in cells:
         for col in words:
             col[bad] = 0
+    if i + 1 < len(cells):
+        cells[i + 1][0][0][bad] = _suffixes(sep)[-1]
     body, width = cells[i]
     for col, text in zip(body, text_cell(texts, 3)[0]):
         col[bad] = text
@@ -436,7 +475,7 @@ def int_cells(a: np.ndarray) -> list:
         return [text_cell(list(map(str, a.tolist())))]
     nd = np.searchsorted(_POW10, m, side="right").clip(1)  # digits
     w, _ = _digits(m * _POW10[17 - nd])
-    cells = [(_body(w, nd + 17 * 19), int(nd.max()))]
+    cells = [(_body(w, nd + 17 * 25), int(nd.max()))]
     neg = a < 0
     if neg.any():
         cells.insert(0, ([np.where(neg, ord("-"), 0).astype(np.uint64)], 1))

@@ -31,25 +31,26 @@ ROWS_PER_PASS = 8192
 
 
 @functools.lru_cache(maxsize=256)
-def _name_table(names: tuple[str, ...]):
-    """The names as a cell of one row each."""
-    return text_cell(list(names) or [""])
+def _name_table(names: tuple[str, ...], sep: bytes = b""):
+    """The names (each followed by ``sep``) as a cell of one row each."""
+    return text_cell([s.encode("ascii") + sep for s in names] or [sep])
 
 
-def code_cell(codes: np.ndarray, names: tuple[str, ...]):
-    """The cell of ``names[code]`` for integer codes (code -1: the last name)."""
-    words, width = _name_table(tuple(names))
+def code_cell(codes: np.ndarray, names: tuple[str, ...], sep: bytes = b""):
+    """The cell of ``names[code]`` (then ``sep``) for integer codes (code -1: the last name)."""
+    words, width = _name_table(tuple(names), sep)
     codes = np.asarray(codes, dtype=np.intp)
     return [w[codes] for w in words], width
 
 
-def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None) -> list:
-    """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``."""
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"") -> list:
+    """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``;
+    each text followed by ``sep``."""
     if legend is not None:
-        return [code_cell(values, legend)]
+        return [code_cell(values, legend, sep)]
     if values.dtype.kind == "b":
-        return [code_cell(values, ("false", "true"))]
-    return float_cells(values)
+        return [code_cell(values, ("false", "true"), sep)]
+    return float_cells(values, sep=sep)
 
 
 def _constant(c: bytes):
@@ -99,10 +100,8 @@ def join_rows(cells: list, n: int) -> bytearray:
 def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
     """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
     cells: list = []
-    for col in columns:
-        cells += column_cells(col.values[lo:hi], col.legend)
-        cells.append(b",")
-    cells[-1] = b"\n"
+    for k, col in enumerate(columns):
+        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n")
     return join_rows(cells, hi - lo)
 
 

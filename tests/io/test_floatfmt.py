@@ -132,6 +132,15 @@ def test_join_rows_of_cells_and_constants():
     ]
 
 
+def test_separator_after_each_text():
+    # a CSV comma baked into the cells (exponent cell, few-values cell, or a constant after the digits)
+    rng = np.random.default_rng(3)
+    for x in (rng.standard_normal(5000) * 10.0 ** rng.integers(-320, 308, 5000), rng.random(5000),
+              rng.choice([0.0, 1.0, np.nan, -0.0], 5000), np.array([np.inf, 5e-324, 1.0, 1e300] * 100)):
+        got = bytes(join_rows(float_cells(x, sep=b",") + float_cells(x, sep=b";\n"), x.size))
+        assert got == "".join(f"{v!r},{v!r};\n" for v in x.tolist()).encode()
+
+
 @pytest.mark.parametrize("n", [0, 1, 7])
 def test_small_and_empty(n):
     x = np.linspace(-1, 1, n)
