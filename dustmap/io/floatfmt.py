@@ -354,7 +354,7 @@ def text_cell(texts: list, words: int = 0):
     return [m[:, j] for j in range(k)], width
 
 
-def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes = b"") -> list:
+def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes = b"", cut: bool = False) -> list:
     """The text of every element of a float64 array, byte for byte ``repr(float(v))``, as cells.
 
     Parameters
@@ -368,6 +368,9 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         formatted once each (:func:`_few_values`).
     sep : bytes
         Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
+    cut : bool
+        A column of few distinct values may come as a cell with tails
+        (:func:`dustmap.io.textrows.table_cell`): its rare long texts cut.
 
     Returns
     -------
@@ -383,9 +386,11 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     if x.size == 0 or (check and not exact_available()):
         return [text_cell([repr(v).encode() + sep for v in x.tolist()])]
     if few and x.size >= 64:
-        cell = _few_values(x, sep)
-        if cell is not None:
-            return [cell]
+        few_values = _few_values(x, sep)
+        if few_values is not None:
+            from .textrows import table_cell
+
+            return [table_cell(*few_values, cut=cut)]
     a = np.abs(x)
     normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
     everywhere = bool(normal.all())
@@ -423,9 +428,9 @@ def _suffixes(sep: bytes) -> np.ndarray:
 
 
 def _few_values(x: np.ndarray, sep: bytes = b""):
-    """The cell of a column where the first 64 values take at most 8 distinct values and the rest
-    mostly repeats them: each distinct value formatted once (``sep`` after it), gathered by row.
-    None if not such a column."""
+    """A column where the first 64 values take at most 8 distinct values and the rest mostly
+    repeats them, as each row's code into a list of texts (each distinct value formatted once,
+    ``sep`` after it).  None if not such a column."""
     bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
     head = set(bits[:64].tolist())
     if len(head) > 8:
@@ -445,8 +450,7 @@ def _few_values(x: np.ndarray, sep: bytes = b""):
         texts = bytes(join_rows(float_cells(values, few=False) + [b"\n"], values.size)).split(b"\n")[:-1]
         texts = [t + sep for t in texts]
     idx[miss] = u.size + np.arange(miss.size)
-    words, width = text_cell(texts)
-    return [w[idx] for w in words], width
+    return idx, texts
 
 
 def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray, sep: bytes) -> None:

@@ -8,7 +8,7 @@ into rows.  The leading meta keys, the same in every record, are put in
 after each newline (one ``bytes.replace``); the ``outcomes`` list is one of a
 few texts per pass (its probabilities are mostly 1.0; the other rows' texts
 are written one by one), its first :data:`HEAD_BYTES` bytes a cell and the
-rest, where there is more, spliced in at a marker byte (:func:`_splice`).
+rest, where there is more, spliced in (:func:`dustmap.io.textrows.splice`).
 """
 
 from __future__ import annotations
@@ -20,12 +20,11 @@ import numpy as np
 from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
 from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
-from .floatfmt import float_cells, int_cells, text_cell
-from .textrows import ROWS_PER_PASS, code_cell, join_rows
+from .floatfmt import float_cells, int_cells
+from .textrows import ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
 
 __all__ = ["classification_lines", "classification_jsonl"]
 
-_MARK = b"\x01"  # where a spliced text goes (JSON text from json.dumps never holds a raw control byte)
 #: Bytes of an outcomes list written as a cell; a longer one's rest is spliced in.
 HEAD_BYTES = 128
 _B1 = LABELS.index("B1")
@@ -76,7 +75,7 @@ def classification_jsonl(
         cols = _Cols(c, lo, hi)
         cell, tails = _outcomes(cols)
         rows = join_rows(_row_cells(cols, None if start_row is None else start_row + lo, echo, support, cell), hi - lo)
-        text = _splice(rows, tails).replace(b"\n", sep + head)  # the next record's head after each
+        text = splice(bytes(rows), tails).replace(b"\n", sep + head)  # the next record's head after each
         passes.append((head, memoryview(text)[: len(text) - len(sep) - len(head)]))
     return passes
 
@@ -164,17 +163,6 @@ def _null_where(cells: list, mask: np.ndarray) -> list:
     return cells
 
 
-def _splice(rows: bytes, tails: list[bytes]) -> bytes:
-    """The rows with each marker replaced by the next of ``tails``."""
-    if not tails:
-        return rows
-    pieces = rows.split(_MARK)
-    joined = [b""] * (2 * len(pieces) - 1)
-    joined[0::2] = pieces
-    joined[1::2] = tails
-    return b"".join(joined)
-
-
 # ---------------------------------------------------------------------------
 # the outcomes list
 # ---------------------------------------------------------------------------
@@ -218,16 +206,10 @@ def _entries(c: _Cols):
 
 
 def _outcomes(c: _Cols):
-    """The outcomes lists of the rows: a cell of their first :data:`HEAD_BYTES` bytes (and a marker where
-    there is more) and the rest of each longer one, in row order."""
-    code, texts = _outcome_codes(c)
-    heads = [t if len(t) <= HEAD_BYTES else t[:HEAD_BYTES] + _MARK for t in texts]
-    words, width = text_cell(heads)
-    cell = ([w[code] for w in words], width)
-    long = np.array([len(t) > HEAD_BYTES for t in texts])
-    rows = np.flatnonzero(long[code])
-    tails = np.array([t[HEAD_BYTES:] for t in texts], dtype=object)[code[rows]].tolist() if rows.size else []
-    return cell, tails
+    """The outcomes lists of the rows: a cell of their first :data:`HEAD_BYTES` bytes (a longer one's
+    last of them :data:`~dustmap.io.textrows.MARK`) and the rest of each longer one, in row order."""
+    cell = table_cell(*_outcome_codes(c), cut=True, width=HEAD_BYTES)
+    return cell[:2], (cell[2][1] if len(cell) == 3 else [])
 
 
 def _outcome_codes(c: _Cols):

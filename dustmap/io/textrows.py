@@ -24,7 +24,7 @@ import numpy as np
 
 from .floatfmt import float_cells, text_cell
 
-__all__ = ["ROWS_PER_PASS", "code_cell", "column_cells", "csv_rows", "join_rows", "write_bytes"]
+__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "join_rows", "splice", "table_cell", "write_bytes"]
 
 #: Rows formatted together (a few MB of temporaries).
 ROWS_PER_PASS = 8192
@@ -43,14 +43,52 @@ def code_cell(codes: np.ndarray, names: tuple[str, ...], sep: bytes = b""):
     return [w[codes] for w in words], width
 
 
-def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"") -> list:
+#: Marks where a cut text's tail goes (dustmap's CSV and JSON text never holds a raw control byte).
+MARK = b"\x01"
+
+
+def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: float = 1 / 64, width: int | None = None):
+    """The cell of ``texts[code]``; with ``cut``, texts longer than all but a ``rare`` share of the rows
+    need (or than ``width``) are cut: ``(words, width, (rows, tails))``, the cut rows holding their
+    first ``width - 1`` bytes and :data:`MARK`, whose tails :func:`splice` puts back."""
+    if not cut or not texts:
+        words, w = text_cell(texts)
+        return [c[code] for c in words], w
+    lengths = np.array([len(t) for t in texts])
+    if width is None:
+        counts = np.bincount(code, minlength=len(texts))
+        width = int(lengths.max())
+        for w in range(8, width, 8):  # the narrowest cell leaving few rows cut
+            if counts[lengths > w].sum() <= rare * code.size:
+                width = w
+                break
+    long = lengths > width
+    words, _ = text_cell([t[: width - 1] + MARK if len(t) > width else t for t in texts], width // 8)
+    cell = [w[code] for w in words[: -(-width // 8)]]
+    rows = np.flatnonzero(long[code])
+    tails = [texts[i][width - 1 :] for i in code[rows].tolist()]
+    return (cell, width, (rows, tails)) if rows.size else (cell, width)
+
+
+def splice(data: bytes, tails: list[bytes]) -> bytes:
+    """``data`` with each :data:`MARK` replaced by the next of ``tails``."""
+    if not tails:
+        return data
+    pieces = data.split(MARK)
+    joined = [b""] * (2 * len(pieces) - 1)
+    joined[0::2] = pieces
+    joined[1::2] = tails
+    return b"".join(joined)
+
+
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"", cut: bool = False) -> list:
     """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``;
-    each text followed by ``sep``."""
+    each text followed by ``sep`` (``cut``: see :func:`table_cell`)."""
     if legend is not None:
         return [code_cell(values, legend, sep)]
     if values.dtype.kind == "b":
         return [code_cell(values, ("false", "true"), sep)]
-    return float_cells(values, sep=sep)
+    return float_cells(values, sep=sep, cut=cut)
 
 
 def _constant(c: bytes):
@@ -82,7 +120,7 @@ def join_rows(cells: list, n: int) -> bytearray:
             merged[-1] += c
         elif not isinstance(c, bytes) or c:
             merged.append(c)
-    merged = [_constant(c) if isinstance(c, bytes) else c for c in merged]
+    merged = [_constant(c) if isinstance(c, bytes) else c[:2] for c in merged]
     stride = sum(width for _, width in merged) + 8  # 8 NUL bytes of slack at the end of each row
     buf = _scratch(n * stride)
     big = np.frombuffer(buf, dtype=np.uint8).reshape(n, stride)
@@ -101,8 +139,15 @@ def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
     """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
     cells: list = []
     for k, col in enumerate(columns):
-        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n")
-    return join_rows(cells, hi - lo)
+        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n", cut=True)
+    data = join_rows(cells, hi - lo)
+    cut = [(c[2], k) for k, c in enumerate(cells) if isinstance(c, tuple) and len(c) == 3]
+    if not cut:
+        return data
+    rows = np.concatenate([r for (r, _), _ in cut])
+    order = np.lexsort((np.concatenate([np.full(r.size, k) for (r, _), k in cut]), rows))  # as the marks come
+    tails = [t for (_, ts), _ in cut for t in ts]
+    return splice(bytes(data), [tails[i] for i in order.tolist()])
 
 
 def write_bytes(fh, data) -> None:
