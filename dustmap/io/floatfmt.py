@@ -52,7 +52,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["exact_available", "float_cells", "int_cells", "text_cell", "shortest", "DELTA"]
+__all__ = ["exact_available", "float_cells", "int_cells", "repeated_values", "text_cell", "shortest", "DELTA"]
 
 #: The margin of every comparison in units of the 17th digit (the arithmetic is good to 5e-15).
 DELTA = 2.0**-40
@@ -365,7 +365,7 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         Use ``repr`` for all if :func:`exact_available` says so (the check itself passes False).
     few : bool
         Look for a column of few distinct values (probabilities: mostly 0 and 1),
-        formatted once each (:func:`_few_values`).
+        formatted once each (:func:`repeated_values`).
     sep : bytes
         Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
     cut : bool
@@ -386,7 +386,7 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     if x.size == 0 or (check and not exact_available()):
         return [text_cell([repr(v).encode() + sep for v in x.tolist()])]
     if few and x.size >= 64:
-        few_values = _few_values(x, sep)
+        few_values = repeated_values(x, sep)
         if few_values is not None:
             from .textrows import table_cell
 
@@ -427,7 +427,7 @@ def _suffixes(sep: bytes) -> np.ndarray:
     return _words([f"e{v:+03d}".encode() + sep for v in range(_E_LO, _E_HI + 1)] + [sep])
 
 
-def _few_values(x: np.ndarray, sep: bytes = b""):
+def repeated_values(x: np.ndarray, sep: bytes = b""):
     """A column where the first 64 values take at most 8 distinct values and the rest mostly
     repeats them, as each row's code into a list of texts (each distinct value formatted once,
     ``sep`` after it).  None if not such a column."""

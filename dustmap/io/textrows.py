@@ -22,9 +22,9 @@ import threading
 
 import numpy as np
 
-from .floatfmt import float_cells, text_cell
+from .floatfmt import float_cells, repeated_values, text_cell
 
-__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "join_rows", "splice", "table_cell", "write_bytes"]
+__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
 
 #: Rows formatted together (a few MB of temporaries).
 ROWS_PER_PASS = 8192
@@ -139,15 +139,32 @@ def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
     """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
     cells: list = []
     for k, col in enumerate(columns):
-        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n", cut=True)
-    data = join_rows(cells, hi - lo)
-    cut = [(c[2], k) for k, c in enumerate(cells) if isinstance(c, tuple) and len(c) == 3]
-    if not cut:
-        return data
-    rows = np.concatenate([r for (r, _), _ in cut])
-    order = np.lexsort((np.concatenate([np.full(r.size, k) for (r, _), k in cut]), rows))  # as the marks come
-    tails = [t for (_, ts), _ in cut for t in ts]
-    return splice(bytes(data), [tails[i] for i in order.tolist()])
+        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n")
+    return join_rows(cells, hi - lo)
+
+
+def csv_text(columns: list) -> list:
+    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows (a float column of
+    few distinct values is looked at once, its distinct values formatted once for all pieces)."""
+    n = len(columns[0].values) if columns else 0
+    seps = [b","] * (len(columns) - 1) + [b"\n"]
+    parts = [_column_source(col.values, col.legend, sep) for col, sep in zip(columns, seps)]
+    return [
+        join_rows([c for part in parts for c in part(lo, min(lo + ROWS_PER_PASS, n))], min(ROWS_PER_PASS, n - lo))
+        for lo in range(0, n, ROWS_PER_PASS)
+    ]
+
+
+def _column_source(values: np.ndarray, legend, sep: bytes):
+    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`)."""
+    if legend is None and values.dtype.kind == "f" and values.size >= 64:
+        few = repeated_values(values, sep)
+        if few is not None:
+            code, texts = few
+            words, width = text_cell(texts)
+            return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
+        return lambda lo, hi: float_cells(values[lo:hi], few=False, sep=sep)
+    return lambda lo, hi: column_cells(values[lo:hi], legend, sep)
 
 
 def write_bytes(fh, data) -> None:

@@ -149,11 +149,9 @@ class CsvWriter(_Writer):
             self._header = True
 
     def write(self, chunk, result):
-        from .textrows import ROWS_PER_PASS, csv_rows, write_bytes
+        from .textrows import csv_text, write_bytes
 
-        cols = self.spec.columns(chunk, result)
-        n = len(cols[0].values) if cols else 0
-        parts = [csv_rows(cols, lo, min(lo + ROWS_PER_PASS, n)) for lo in range(0, n, ROWS_PER_PASS)]
+        parts = csv_text(self.spec.columns(chunk, result))
         self._write_header()
         for part in parts:
             write_bytes(self.fh, part)
