@@ -1,0 +1,179 @@
+"""Rows of text from columns, without a Python loop over the rows: the CSV and JSON-lines batch writers.
+
+A *cell* is the text of one column for every row: ``(words, width)``, ``k``
+arrays of little-endian uint64 (the ``j``-th holding characters ``8j`` to
+``8j + 7`` of each row, NUL after the row's text) and the bytes any row uses
+(:func:`dustmap.io.floatfmt.float_cells` for floats, :func:`code_cell` for
+names and booleans, :func:`~dustmap.io.floatfmt.int_cells` for integers); or
+a constant ``bytes`` written in every row.  :func:`join_rows` lays the cells
+side by side, each ``width`` bytes wide, and keeps the non-NUL bytes in order:
+the rows, one after another.  Text written this way must not contain NUL (CSV
+and JSON text from dustmap never does).
+
+Work is done :data:`ROWS_PER_PASS` rows at a time, so the temporary arrays
+stay in the processor's cache.
+"""
+
+from __future__ import annotations
+
+import functools
+import io
+import threading
+
+import numpy as np
+
+from .floatfmt import float_cells, repeated_values, text_cell
+
+__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
+
+#: Rows formatted together (a few MB of temporaries).
+ROWS_PER_PASS = 8192
+
+
+@functools.lru_cache(maxsize=256)
+def _name_table(names: tuple[str, ...], sep: bytes = b""):
+    """The names (each followed by ``sep``) as a cell of one row each."""
+    return text_cell([s.encode("ascii") + sep for s in names] or [sep])
+
+
+def code_cell(codes: np.ndarray, names: tuple[str, ...], sep: bytes = b""):
+    """The cell of ``names[code]`` (then ``sep``) for integer codes (code -1: the last name)."""
+    words, width = _name_table(tuple(names), sep)
+    codes = np.asarray(codes, dtype=np.intp)
+    return [w[codes] for w in words], width
+
+
+#: Marks where a cut text's tail goes (dustmap's CSV and JSON text never holds a raw control byte).
+MARK = b"\x01"
+
+
+def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: float = 1 / 64, width: int | None = None):
+    """The cell of ``texts[code]``; with ``cut``, texts longer than all but a ``rare`` share of the rows
+    need (or than ``width``) are cut: ``(words, width, (rows, tails))``, the cut rows holding their
+    first ``width - 1`` bytes and :data:`MARK`, whose tails :func:`splice` puts back."""
+    if not cut or not texts:
+        words, w = text_cell(texts)
+        return [c[code] for c in words], w
+    lengths = np.array([len(t) for t in texts])
+    if width is None:
+        counts = np.bincount(code, minlength=len(texts))
+        width = int(lengths.max())
+        for w in range(8, width, 8):  # the narrowest cell leaving few rows cut
+            if counts[lengths > w].sum() <= rare * code.size:
+                width = w
+                break
+    long = lengths > width
+    words, _ = text_cell([t[: width - 1] + MARK if len(t) > width else t for t in texts], width // 8)
+    cell = [w[code] for w in words[: -(-width // 8)]]
+    rows = np.flatnonzero(long[code])
+    tails = [texts[i][width - 1 :] for i in code[rows].tolist()]
+    return (cell, width, (rows, tails)) if rows.size else (cell, width)
+
+
+def splice(data: bytes, tails: list[bytes]) -> bytes:
+    """``data`` with each :data:`MARK` replaced by the next of ``tails``."""
+    if not tails:
+        return data
+    pieces = data.split(MARK)
+    joined = [b""] * (2 * len(pieces) - 1)
+    joined[0::2] = pieces
+    joined[1::2] = tails
+    return b"".join(joined)
+
+
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"", cut: bool = False) -> list:
+    """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``;
+    each text followed by ``sep`` (``cut``: see :func:`table_cell`)."""
+    if legend is not None:
+        return [code_cell(values, legend, sep)]
+    if values.dtype.kind == "b":
+        return [code_cell(values, ("false", "true"), sep)]
+    return float_cells(values, sep=sep, cut=cut)
+
+
+def _constant(c: bytes):
+    """A constant as one row of words (broadcast to every row) and its width."""
+    k = -(-len(c) // 8)
+    return list(np.frombuffer(c.ljust(8 * k, b"\0"), "<u8")), len(c)
+
+
+_SCRATCH = threading.local()
+
+
+def _scratch(size: int) -> bytearray:
+    """A buffer of ``size`` bytes; a large one is kept (one per thread and size) and reused, not allocated per pass."""
+    if size < 1 << 16:
+        return bytearray(size)
+    buf = getattr(_SCRATCH, "buf", None)
+    if buf is None or len(buf) != size:
+        buf = _SCRATCH.buf = bytearray(size)
+    return buf
+
+
+def join_rows(cells: list, n: int) -> bytearray:
+    """The rows of ``cells`` (of ``n`` rows each, or constant ``bytes``), joined."""
+    if n == 0:
+        return bytearray()
+    merged: list = []
+    for c in cells:  # adjacent constants as one
+        if isinstance(c, bytes) and merged and isinstance(merged[-1], bytes):
+            merged[-1] += c
+        elif not isinstance(c, bytes) or c:
+            merged.append(c)
+    merged = [_constant(c) if isinstance(c, bytes) else c[:2] for c in merged]
+    stride = sum(width for _, width in merged) + 8  # 8 NUL bytes of slack at the end of each row
+    buf = _scratch(n * stride)
+    big = np.frombuffer(buf, dtype=np.uint8).reshape(n, stride)
+    np.ndarray((n,), dtype="<u8", buffer=big, offset=stride - 8, strides=(stride,))[...] = 0
+    pos = 0
+    for words, width in merged:  # left to right: each word's NUL tail is overwritten by the next cell
+        for j in range(-(-width // 8)):
+            view = np.ndarray((n,), dtype="<u8", buffer=big, offset=pos + 8 * j, strides=(stride,))
+            view[...] = words[j]
+        pos += width
+    del big
+    return buf.translate(None, b"\0")
+
+
+def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
+    """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
+    cells: list = []
+    for k, col in enumerate(columns):
+        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n")
+    return join_rows(cells, hi - lo)
+
+
+def csv_text(columns: list) -> list:
+    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows (a float column of
+    few distinct values is looked at once, its distinct values formatted once for all pieces)."""
+    n = len(columns[0].values) if columns else 0
+    seps = [b","] * (len(columns) - 1) + [b"\n"]
+    parts = [_column_source(col.values, col.legend, sep) for col, sep in zip(columns, seps)]
+    return [
+        join_rows([c for part in parts for c in part(lo, min(lo + ROWS_PER_PASS, n))], min(ROWS_PER_PASS, n - lo))
+        for lo in range(0, n, ROWS_PER_PASS)
+    ]
+
+
+def _column_source(values: np.ndarray, legend, sep: bytes):
+    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`)."""
+    if legend is None and values.dtype.kind == "f" and values.size >= 64:
+        few = repeated_values(values, sep)
+        if few is not None:
+            code, texts = few
+            words, width = text_cell(texts)
+            return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
+        return lambda lo, hi: float_cells(values[lo:hi], few=False, sep=sep)
+    return lambda lo, hi: column_cells(values[lo:hi], legend, sep)
+
+
+def write_bytes(fh, data) -> None:
+    """Write ASCII ``data`` to a text or binary file object."""
+    buffer = getattr(fh, "buffer", None)
+    if buffer is not None:
+        fh.flush()
+        buffer.write(data)
+    elif isinstance(fh, io.TextIOBase):
+        fh.write(bytes(data).decode("ascii"))
+    else:
+        fh.write(data)
