@@ -20,6 +20,7 @@ import numpy as np
 from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
 from ..model.outcomes import GROWTH, LABEL_CODES, LABELS
+from ..model.products import PRODUCT_FIELDS as _PRODUCTS  # mass, phi (3 slots each), then the scalar fields
 
 __all__ = [
     "Column",
@@ -52,20 +53,9 @@ CLASSIFY_COLUMNS: tuple[str, ...] = (
 #: Product columns of one outcome branch (prefix ``label_``, ``alt_`` or ``breakup_``):
 #: the three aggregate slots (target or merged body, projectile, second half of a broken body),
 #: the fragment population, and the transferred / eroded mass and the target's mass change.
-PRODUCT_FIELDS: tuple[str, ...] = (
-    "mass_target",
-    "mass_projectile",
-    "mass_half",
-    "phi_target",
-    "phi_projectile",
-    "phi_half",
-    "frag_mass",
-    "frag_largest",
-    "frag_phi",
-    "mass_transferred",
-    "mass_eroded",
-    "target_mass_change",
-)
+PRODUCT_FIELDS: tuple[str, ...] = tuple(
+    f"{name}_{slot}" for name in _PRODUCTS[:2] for slot in ("target", "projectile", "half")
+) + _PRODUCTS[2:]
 #: Columns of ``dustmap outcome --input`` (after the input columns).
 OUTCOME_COLUMNS: tuple[str, ...] = CLASSIFY_COLUMNS + tuple(
     f"{b}_{f}" for b in ("label", "alt", "breakup") for f in PRODUCT_FIELDS
