@@ -52,7 +52,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["exact_available", "float_cells", "int_cells", "repeated_values", "text_cell", "shortest", "DELTA"]
+__all__ = ["exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "shortest", "DELTA"]
 
 #: The margin of every comparison in units of the 17th digit (the arithmetic is good to 5e-15).
 DELTA = 2.0**-40
@@ -425,6 +425,37 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
 def _suffixes(sep: bytes) -> np.ndarray:
     """Words of the exponent suffixes (by ``e - _E_LO``) followed by ``sep``; the last row: ``sep`` alone."""
     return _words([f"e{v:+03d}".encode() + sep for v in range(_E_LO, _E_HI + 1)] + [sep])
+
+
+def float_cells_many(columns: list, sep: bytes = b"") -> list:
+    """:func:`float_cells` of several columns of equal length, formatted in one call (the fixed cost of a
+    call, about 0.1 ms, shared): a list of cells per column, each cell only as wide as that column needs."""
+    if len(columns) < 2:
+        return [float_cells(x, few=False, sep=sep) for x in columns]
+    m = len(columns[0])
+    cells = float_cells(np.concatenate(columns), few=False, sep=sep)
+    out = []
+    for k in range(len(columns)):
+        part = []
+        for cell in cells:
+            if isinstance(cell, bytes):
+                part.append(cell)
+                continue
+            words = [w[k * m : (k + 1) * m] for w in cell[0]]
+            width = _used_bytes(words)
+            if width:
+                part.append((words[: -(-width // 8)], width))
+        out.append(part)
+    return out
+
+
+def _used_bytes(words: list) -> int:
+    """The bytes up to the last one any row of a cell uses (NUL after it in every row)."""
+    for j in range(len(words) - 1, -1, -1):
+        top = int(np.bitwise_or.reduce(words[j])) if words[j].size else 0
+        if top:
+            return 8 * j + (top.bit_length() + 7) // 8
+    return 0
 
 
 def repeated_values(x: np.ndarray, sep: bytes = b""):

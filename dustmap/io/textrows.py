@@ -22,7 +22,7 @@ import threading
 
 import numpy as np
 
-from .floatfmt import float_cells, repeated_values, text_cell
+from .floatfmt import float_cells, float_cells_many, repeated_values, text_cell
 
 __all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
 
@@ -144,26 +144,36 @@ def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
 
 
 def csv_text(columns: list) -> list:
-    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows (a float column of
-    few distinct values is looked at once, its distinct values formatted once for all pieces)."""
+    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows.
+
+    A float column of few distinct values is looked at once, its distinct values formatted once for
+    all pieces; the other float columns of a piece are formatted together (:func:`float_cells_many`).
+    """
     n = len(columns[0].values) if columns else 0
     seps = [b","] * (len(columns) - 1) + [b"\n"]
     parts = [_column_source(col.values, col.legend, sep) for col, sep in zip(columns, seps)]
-    return [
-        join_rows([c for part in parts for c in part(lo, min(lo + ROWS_PER_PASS, n))], min(ROWS_PER_PASS, n - lo))
-        for lo in range(0, n, ROWS_PER_PASS)
-    ]
+    pieces = []
+    for lo in range(0, n, ROWS_PER_PASS):
+        hi = min(lo + ROWS_PER_PASS, n)
+        cells = {}
+        for sep in set(seps):  # the float columns with this separator, together
+            ks = [k for k, p in enumerate(parts) if p is None and seps[k] == sep]
+            cells.update(zip(ks, float_cells_many([columns[k].values[lo:hi] for k in ks], sep)))
+        row = [c for k, p in enumerate(parts) for c in (cells[k] if p is None else p(lo, hi))]
+        pieces.append(join_rows(row, hi - lo))
+    return pieces
 
 
 def _column_source(values: np.ndarray, legend, sep: bytes):
-    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`)."""
-    if legend is None and values.dtype.kind == "f" and values.size >= 64:
-        few = repeated_values(values, sep)
-        if few is not None:
-            code, texts = few
-            words, width = text_cell(texts)
-            return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
-        return lambda lo, hi: float_cells(values[lo:hi], few=False, sep=sep)
+    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`);
+    None for a float column to be formatted with the others."""
+    if legend is None and values.dtype.kind == "f":
+        few = repeated_values(values, sep) if values.size >= 64 else None
+        if few is None:
+            return None
+        code, texts = few
+        words, width = text_cell(texts)
+        return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
     return lambda lo, hi: column_cells(values[lo:hi], legend, sep)
 
 

@@ -1,0 +1,63 @@
+"""CSV rows from cells (dustmap.io.textrows) equal the cell-by-cell definition: repr of floats, legend names, true/false."""
+
+import numpy as np
+import pytest
+
+import dustmap
+from dustmap.io import textrows
+from dustmap.io.batch import Chunk
+from dustmap.io.textrows import csv_text, join_rows, splice, table_cell
+from dustmap.io.writers import BatchSpec
+
+
+def sample(n, seed):
+    rng = np.random.default_rng(seed)
+    mp = 10 ** rng.uniform(-12, 2, n)
+    ratio = 10 ** rng.choice([0.0, 0.5, 3.0, 7.0], n)
+    phi = rng.choice([0.15, 0.3, 0.64, 0.9], (2, n))
+    phi = np.where(rng.random((2, n)) < 0.5, phi, rng.uniform(0.01, 1.0, (2, n)))
+    v = 10 ** rng.uniform(-4, 4, n)
+    v[:20] = [1.0, 10.0, 100.0, 0.0001, 1e4, 2.5, 0.1, 0.3, 1e-3, 3e3] * 2
+    swap = rng.random(n) < 0.5
+    m1, m2 = np.where(swap, mp * ratio, mp), np.where(swap, mp, mp * ratio)
+    return m1, m2, v, phi[0], phi[1]
+
+
+def reference_csv(cols) -> bytes:
+    """The rows as the writers defined them before: each cell's text, joined by commas."""
+    texts = []
+    for col in cols:
+        if col.legend is not None:
+            texts.append([col.legend[int(c)] for c in col.values])
+        elif col.values.dtype.kind == "b":
+            texts.append(["true" if b else "false" for b in col.values])
+        else:
+            texts.append([repr(float(v)) for v in col.values])
+    return "".join(",".join(row) + "\n" for row in zip(*texts)).encode()
+
+
+@pytest.mark.parametrize("kind", ["classify", "outcome"])
+@pytest.mark.parametrize("echo,support", [(True, False), (False, False), (True, True), (False, True)])
+def test_csv_rows_equal_the_cell_by_cell_text(params, kind, echo, support, monkeypatch):
+    monkeypatch.setattr(textrows, "ROWS_PER_PASS", 1000)  # several passes, and a short last one
+    arrays = sample(4321, 11)
+    fn = dustmap.classify if kind == "classify" else dustmap.outcome
+    result = fn(*arrays, params)
+    cols = BatchSpec(kind, params, echo=echo, support=support).columns(Chunk(1, *arrays), result)
+    assert b"".join(csv_text(cols)) == reference_csv(cols)
+
+
+def test_csv_of_no_rows():
+    assert csv_text([]) == []
+
+
+def test_table_cell_cuts_rare_long_texts_and_splice_puts_them_back():
+    rng = np.random.default_rng(1)
+    texts = [b"1.0,", b"0.0,", b"0.30000000000000004,", b"0.7071067811865476,"]
+    code = rng.choice(4, 5000, p=[0.7, 0.295, 0.003, 0.002])
+    cell = table_cell(code, texts, cut=True)
+    assert len(cell) == 3 and cell[1] == 8  # one word wide, the long ones cut
+    rows, tails = cell[2]
+    out = splice(bytes(join_rows([cell[:2], b"\n"], code.size)), tails)
+    assert out == b"".join(texts[c] + b"\n" for c in code.tolist())
+    assert table_cell(code, texts)[1] == max(map(len, texts))  # without cut: as wide as the longest
