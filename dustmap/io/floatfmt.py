@@ -52,7 +52,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "shortest", "DELTA"]
+__all__ = ["exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "used_bytes", "shortest", "DELTA"]
 
 #: The margin of every comparison in units of the 17th digit (the arithmetic is good to 5e-15).
 DELTA = 2.0**-40
@@ -346,7 +346,20 @@ _ZEROS = np.array([int.from_bytes(b"0" * z, "little") for z in range(5)], dtype=
 
 
 def text_cell(texts: list, words: int = 0):
-    """A cell (see :func:`float_cells`) of ASCII strings, at least ``words`` words wide."""
+    """A cell (see :func:`float_cells`) of strings.
+
+    Parameters
+    ----------
+    texts : list of bytes or str
+        ASCII texts without NUL, one per row.
+    words : int
+        At least this many words.
+
+    Returns
+    -------
+    (list of ndarray, int)
+        The cell: its words and width (the longest text).
+    """
     a = np.array(texts, dtype="S") if len(texts) else np.zeros(0, dtype="S1")
     width = a.dtype.itemsize if len(texts) else 0
     k = max(-(-width // 8), words, 1)
@@ -354,7 +367,7 @@ def text_cell(texts: list, words: int = 0):
     return [m[:, j] for j in range(k)], width
 
 
-def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes = b"", cut: bool = False) -> list:
+def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes = b"") -> list:
     """The text of every element of a float64 array, byte for byte ``repr(float(v))``, as cells.
 
     Parameters
@@ -368,17 +381,14 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         formatted once each (:func:`repeated_values`).
     sep : bytes
         Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
-    cut : bool
-        A column of few distinct values may come as a cell with tails
-        (:func:`dustmap.io.textrows.table_cell`): its rare long texts cut.
 
     Returns
     -------
     list of (list of ndarray, int)
         One to three cells ``(words, width)`` (sign, digits, exponent and
-        ``sep``; or a constant ``sep``): ``words`` ``k``
-        arrays of little-endian uint64, the ``j``-th holding characters ``8j``
-        to ``8j + 7`` of each row, NUL after the row's text; ``width`` the bytes
+        ``sep``; or a constant ``sep``): ``words`` ``k`` arrays of
+        little-endian uint64, the ``j``-th holding characters ``8j`` to
+        ``8j + 7`` of each row, NUL after the row's text; ``width`` the bytes
         any row uses (at most ``8 * k``).  Element ``i``'s text is the non-NUL
         bytes of row ``i`` of the cells, in order.
     """
@@ -390,7 +400,7 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         if few_values is not None:
             from .textrows import table_cell
 
-            return [table_cell(*few_values, cut=cut)]
+            return [table_cell(*few_values)]
     a = np.abs(x)
     normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
     everywhere = bool(normal.all())
@@ -398,6 +408,18 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     zero = None if everywhere else a == 0
     if zero is not None and zero.any():
         G[zero], e[zero] = 0, 0
+    cells = _cells(G, e, np.signbit(x), sep)
+    bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
+    if bad.size:
+        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x, sep)
+    if sep and len(cells[-1][0]) == 3:  # no exponent cell to carry it
+        cells.append(sep)
+    return cells
+
+
+def _cells(G: np.ndarray, e: np.ndarray, neg: np.ndarray, sep: bytes) -> list:
+    """The cells of digits ``G`` at exponent ``e``: the sign if any is negative, the digits with the
+    point (and the zeros of ``0.00123``), the exponent (with ``sep``) if any is in scientific notation."""
     w, nd = _digits(G)
     key = e * 18
     key += nd
@@ -407,17 +429,11 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     if z.max():
         w = _zeros_before(w, z)
     cells = [(_body(w, body_key[key]), int(length[key].max()))]
-    neg = np.signbit(x)
     if neg.any():
         cells.insert(0, ([np.where(neg, np.uint64(ord("-")), np.uint64(0))], 1))
     row = suffix_row[key]
     if row.max() >= 0:
         cells.append(([_suffixes(sep)[row]], (5 if e.min() <= -100 or e.max() >= 100 else 4) + len(sep)))
-    bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
-    if bad.size:
-        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x, sep)
-    if sep and len(cells[-1][0]) == 3:  # no exponent cell to carry it
-        cells.append(sep)
     return cells
 
 
@@ -428,8 +444,23 @@ def _suffixes(sep: bytes) -> np.ndarray:
 
 
 def float_cells_many(columns: list, sep: bytes = b"") -> list:
-    """:func:`float_cells` of several columns of equal length, formatted in one call (the fixed cost of a
-    call, about 0.1 ms, shared): a list of cells per column, each cell only as wide as that column needs."""
+    """:func:`float_cells` of several columns of equal length, formatted in one call.
+
+    The fixed cost of a call (about 0.1 ms of numpy dispatch) is shared; the columns are not
+    looked at for few distinct values.
+
+    Parameters
+    ----------
+    columns : list of ndarray
+        1-D float64 arrays, all of one length.
+    sep : bytes
+        Written after each text.
+
+    Returns
+    -------
+    list of list
+        The cells of each column, each cell only as wide as that column needs.
+    """
     if len(columns) < 2:
         return [float_cells(x, few=False, sep=sep) for x in columns]
     m = len(columns[0])
@@ -442,14 +473,14 @@ def float_cells_many(columns: list, sep: bytes = b"") -> list:
                 part.append(cell)
                 continue
             words = [w[k * m : (k + 1) * m] for w in cell[0]]
-            width = _used_bytes(words)
+            width = used_bytes(words)
             if width:
                 part.append((words[: -(-width // 8)], width))
         out.append(part)
     return out
 
 
-def _used_bytes(words: list) -> int:
+def used_bytes(words: list) -> int:
     """The bytes up to the last one any row of a cell uses (NUL after it in every row)."""
     for j in range(len(words) - 1, -1, -1):
         top = int(np.bitwise_or.reduce(words[j])) if words[j].size else 0
@@ -459,9 +490,21 @@ def _used_bytes(words: list) -> int:
 
 
 def repeated_values(x: np.ndarray, sep: bytes = b""):
-    """A column where the first 64 values take at most 8 distinct values and the rest mostly
-    repeats them, as each row's code into a list of texts (each distinct value formatted once,
-    ``sep`` after it).  None if not such a column."""
+    """A float column of few distinct values as codes into their texts, each formatted once.
+
+    Parameters
+    ----------
+    x : ndarray
+        1-D float64 values (probabilities: mostly 0 and 1).
+    sep : bytes
+        Written after each text.
+
+    Returns
+    -------
+    (ndarray, list of bytes) or None
+        Each row's code and the texts (the values of the first 64 rows, then one per other row);
+        None if those 64 take more than 8 values or more than 1/16 of the rows are others.
+    """
     bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
     head = set(bits[:64].tolist())
     if len(head) > 8:
@@ -503,7 +546,18 @@ _POW10 = 10 ** np.arange(17, dtype=np.int64)
 
 
 def int_cells(a: np.ndarray) -> list:
-    """The text of every element of an integer array, as ``str(int(v))``, as cells (see :func:`float_cells`)."""
+    """The text of every element of an integer array, as ``str(int(v))``.
+
+    Parameters
+    ----------
+    a : ndarray of int
+        The integers (through the digit path below 1e16, else by ``str``).
+
+    Returns
+    -------
+    list
+        The cells (see :func:`float_cells`): the sign if any is negative, the digits.
+    """
     a = np.asarray(a, dtype=np.int64).ravel()
     m = np.abs(a)
     if not a.size or m.max() >= 10**16:

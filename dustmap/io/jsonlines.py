@@ -20,7 +20,7 @@ import numpy as np
 from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
 from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
-from .floatfmt import float_cells, int_cells
+from .floatfmt import float_cells, int_cells, used_bytes
 from .textrows import ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
 
 __all__ = ["classification_lines", "classification_jsonl"]
@@ -113,7 +113,7 @@ def _row_cells(c: _Cols, row0: int | None, echo: bool, support: bool, outcomes) 
 
 def _echo_cells(c: _Cols, first: np.ndarray) -> list:
     """``v``, ``first_is_projectile``, ``input``, ``projectile`` and ``target``: each number formatted once."""
-    mp, mt, fp, ft, v = (_slots(float_cells(x)) for x in (c.mp, c.mt, c.phip, c.phit, c.v))
+    mp, mt, fp, ft, v = _number_slots([c.mp, c.mt, c.phip, c.phit, c.v])
     m1, m2 = _select(first, mp, mt), _select(first, mt, mp)
     f1, f2 = _select(first, fp, ft), _select(first, ft, fp)
     return [
@@ -124,20 +124,29 @@ def _echo_cells(c: _Cols, first: np.ndarray) -> list:
     ]
 
 
-def _slots(cells: list) -> list:
-    """Float cells as exactly three (sign and lead, digits, exponent; 1, 3 and 1 words; width 0 if unused)."""
-    n = cells[0][0][0].size
-    zero = np.zeros(n, dtype=np.uint64)
-    if len(cells) == 1 or len(cells[0][0]) > 1:  # no lead
+def _number_slots(arrays: list) -> list:
+    """The float cells of each array (formatted in one call) as exactly three: sign, digits, exponent
+    (1, 3 and 1 words; width 0 where unused), each as wide as that array needs."""
+    m = arrays[0].size
+    cells = float_cells(np.concatenate(arrays), few=False)
+    zero = np.zeros(m * len(arrays), dtype=np.uint64)
+    if len(cells) == 1 or len(cells[0][0]) > 1:  # no sign
         cells = [([zero], 0)] + cells
-    if len(cells) == 2:
+    if len(cells) == 2:  # no exponent
         cells = cells + [([zero], 0)]
-    words, width = cells[1]
-    return [cells[0], (list(words) + [zero] * (3 - len(words)), width), cells[2]]
+    cells[1] = (list(cells[1][0]) + [zero] * (3 - len(cells[1][0])), cells[1][1])
+    out = []
+    for k in range(len(arrays)):
+        slots = []
+        for words, _ in cells:
+            part = [w[k * m : (k + 1) * m] for w in words]
+            slots.append((part, used_bytes(part)))
+        out.append(slots)
+    return out
 
 
 def _select(mask: np.ndarray, a: list, b: list) -> list:
-    """Cells of ``a`` where ``mask``, else of ``b`` (both from :func:`_slots`)."""
+    """Cells of ``a`` where ``mask``, else of ``b`` (both from :func:`_number_slots`)."""
     return [([np.where(mask, wa, wb) for wa, wb in zip(ca[0], cb[0])], max(ca[1], cb[1])) for ca, cb in zip(a, b)]
 
 

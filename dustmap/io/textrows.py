@@ -48,9 +48,28 @@ MARK = b"\x01"
 
 
 def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: float = 1 / 64, width: int | None = None):
-    """The cell of ``texts[code]``; with ``cut``, texts longer than all but a ``rare`` share of the rows
-    need (or than ``width``) are cut: ``(words, width, (rows, tails))``, the cut rows holding their
-    first ``width - 1`` bytes and :data:`MARK`, whose tails :func:`splice` puts back."""
+    """The cell of ``texts[code]``, rows of a categorical column from a table of its texts.
+
+    Parameters
+    ----------
+    code : ndarray of int
+        Each row's index into ``texts``.
+    texts : list of bytes
+        The distinct texts.
+    cut : bool
+        Cut the texts longer than all but a ``rare`` share of the rows need (or than
+        ``width``), so that the cell is not as wide as a rare long text.
+    rare : float
+        The share of rows that may be cut.
+    width : int, optional
+        The width to cut at (instead of choosing one).
+
+    Returns
+    -------
+    tuple
+        ``(words, width)``, or with cut rows ``(words, width, (rows, tails))``: the cut rows
+        hold their first ``width - 1`` bytes and :data:`MARK`, where :func:`splice` puts the tails.
+    """
     if not cut or not texts:
         words, w = text_cell(texts)
         return [c[code] for c in words], w
@@ -71,7 +90,8 @@ def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: fl
 
 
 def splice(data: bytes, tails: list[bytes]) -> bytes:
-    """``data`` with each :data:`MARK` replaced by the next of ``tails``."""
+    """``data`` with each :data:`MARK` replaced by the next of ``tails`` (their order is the marks' order in
+    the joined rows: by row, then by cell)."""
     if not tails:
         return data
     pieces = data.split(MARK)
@@ -81,14 +101,14 @@ def splice(data: bytes, tails: list[bytes]) -> bytes:
     return b"".join(joined)
 
 
-def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"", cut: bool = False) -> list:
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"") -> list:
     """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``;
-    each text followed by ``sep`` (``cut``: see :func:`table_cell`)."""
+    each text followed by ``sep``."""
     if legend is not None:
         return [code_cell(values, legend, sep)]
     if values.dtype.kind == "b":
         return [code_cell(values, ("false", "true"), sep)]
-    return float_cells(values, sep=sep, cut=cut)
+    return float_cells(values, sep=sep)
 
 
 def _constant(c: bytes):
@@ -111,7 +131,21 @@ def _scratch(size: int) -> bytearray:
 
 
 def join_rows(cells: list, n: int) -> bytearray:
-    """The rows of ``cells`` (of ``n`` rows each, or constant ``bytes``), joined."""
+    """The rows of ``cells``, joined: the text of row 0, then row 1, ...
+
+    Parameters
+    ----------
+    cells : list
+        Cells ``(words, width)`` of ``n`` rows each (a third item is ignored) and constant ``bytes``.
+    n : int
+        The number of rows.
+
+    Returns
+    -------
+    bytearray
+        The bytes of the rows (the cells laid side by side, each ``width`` bytes wide, in a buffer
+        reused from pass to pass, then its NUL bytes deleted by ``bytearray.translate``).
+    """
     if n == 0:
         return bytearray()
     merged: list = []

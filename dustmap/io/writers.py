@@ -4,7 +4,8 @@ The columns are :mod:`dustmap.io.columns`; every output says what it is
 (:mod:`dustmap.io.meta`: schema, dustmap version, parameter set).  Files are
 written through :class:`dustmap.io.atomic.AtomicOutput`: complete or absent.
 
-* CSV: a ``# dustmap {...}`` meta line, the header, one row per collision.
+* CSV: a ``# dustmap {...}`` meta line, the header, one row per collision
+  (formatted column-wise by :mod:`dustmap.io.textrows`).
 * JSON / JSON lines: the records of :mod:`dustmap.io.records` (classify rows
   are formatted column-wise by :mod:`dustmap.io.jsonlines`).
 * ``.npz``: float64 and bool columns, int8 codes with a ``<name>_legend``
@@ -126,6 +127,7 @@ class _Writer:
 
 
 def _texts(col) -> list[str]:
+    """A column's texts one by one (the CSV cells; ``dustmap check`` compares with them)."""
     if col.legend is not None:
         return code_texts(col.values, col.legend)
     if col.values.dtype.kind == "b":
