@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import functools
 import io
+import os
 import threading
 
 import numpy as np
@@ -212,9 +213,10 @@ def _column_source(values: np.ndarray, legend, sep: bytes):
 
 
 def write_bytes(fh, data) -> None:
-    """Write ASCII ``data`` to a text or binary file object."""
+    """Write ASCII ``data`` to a text or binary file object (to a text file's binary buffer where the
+    text layer would not change newlines)."""
     buffer = getattr(fh, "buffer", None)
-    if buffer is not None:
+    if buffer is not None and os.linesep == "\n":
         fh.flush()
         buffer.write(data)
     elif isinstance(fh, io.TextIOBase):

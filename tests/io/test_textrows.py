@@ -61,3 +61,21 @@ def test_table_cell_cuts_rare_long_texts_and_splice_puts_them_back():
     out = splice(bytes(join_rows([cell[:2], b"\n"], code.size)), tails)
     assert out == b"".join(texts[c] + b"\n" for c in code.tolist())
     assert table_cell(code, texts)[1] == max(map(len, texts))  # without cut: as wide as the longest
+
+
+def test_write_bytes_to_text_and_binary_files(tmp_path):
+    import io
+
+    from dustmap.io.textrows import write_bytes
+
+    s = io.StringIO()
+    write_bytes(s, bytearray(b"a,b\n"))
+    assert s.getvalue() == "a,b\n"
+    b = io.BytesIO()
+    write_bytes(b, b"x\n")
+    assert b.getvalue() == b"x\n"
+    with open(tmp_path / "t.csv", "w", encoding="utf-8", newline="\n") as fh:
+        fh.write("# head\n")
+        write_bytes(fh, memoryview(b"1,2\n"))
+        fh.write("tail\n")
+    assert (tmp_path / "t.csv").read_bytes() == b"# head\n1,2\ntail\n"
