@@ -18,11 +18,12 @@ from __future__ import annotations
 
 import functools
 import io
+import os
 import threading
 
 import numpy as np
 
-from .floatfmt import float_cells, repeated_values, text_cell
+from .floatfmt import float_cells, float_cells_many, repeated_values, text_cell
 
 __all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
 
@@ -48,9 +49,28 @@ MARK = b"\x01"
 
 
 def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: float = 1 / 64, width: int | None = None):
-    """The cell of ``texts[code]``; with ``cut``, texts longer than all but a ``rare`` share of the rows
-    need (or than ``width``) are cut: ``(words, width, (rows, tails))``, the cut rows holding their
-    first ``width - 1`` bytes and :data:`MARK`, whose tails :func:`splice` puts back."""
+    """The cell of ``texts[code]``, rows of a categorical column from a table of its texts.
+
+    Parameters
+    ----------
+    code : ndarray of int
+        Each row's index into ``texts``.
+    texts : list of bytes
+        The distinct texts.
+    cut : bool
+        Cut the texts longer than all but a ``rare`` share of the rows need (or than
+        ``width``), so that the cell is not as wide as a rare long text.
+    rare : float
+        The share of rows that may be cut.
+    width : int, optional
+        The width to cut at (instead of choosing one).
+
+    Returns
+    -------
+    tuple
+        ``(words, width)``, or with cut rows ``(words, width, (rows, tails))``: the cut rows
+        hold their first ``width - 1`` bytes and :data:`MARK`, where :func:`splice` puts the tails.
+    """
     if not cut or not texts:
         words, w = text_cell(texts)
         return [c[code] for c in words], w
@@ -71,7 +91,8 @@ def table_cell(code: np.ndarray, texts: list[bytes], cut: bool = False, rare: fl
 
 
 def splice(data: bytes, tails: list[bytes]) -> bytes:
-    """``data`` with each :data:`MARK` replaced by the next of ``tails``."""
+    """``data`` with each :data:`MARK` replaced by the next of ``tails`` (their order is the marks' order in
+    the joined rows: by row, then by cell)."""
     if not tails:
         return data
     pieces = data.split(MARK)
@@ -81,14 +102,14 @@ def splice(data: bytes, tails: list[bytes]) -> bytes:
     return b"".join(joined)
 
 
-def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"", cut: bool = False) -> list:
+def column_cells(values: np.ndarray, legend: tuple[str, ...] | None = None, sep: bytes = b"") -> list:
     """The cells of one column: names of codes (``legend``), ``true``/``false``, or floats as ``repr``;
-    each text followed by ``sep`` (``cut``: see :func:`table_cell`)."""
+    each text followed by ``sep``."""
     if legend is not None:
         return [code_cell(values, legend, sep)]
     if values.dtype.kind == "b":
         return [code_cell(values, ("false", "true"), sep)]
-    return float_cells(values, sep=sep, cut=cut)
+    return float_cells(values, sep=sep)
 
 
 def _constant(c: bytes):
@@ -111,7 +132,21 @@ def _scratch(size: int) -> bytearray:
 
 
 def join_rows(cells: list, n: int) -> bytearray:
-    """The rows of ``cells`` (of ``n`` rows each, or constant ``bytes``), joined."""
+    """The rows of ``cells``, joined: the text of row 0, then row 1, ...
+
+    Parameters
+    ----------
+    cells : list
+        Cells ``(words, width)`` of ``n`` rows each (a third item is ignored) and constant ``bytes``.
+    n : int
+        The number of rows.
+
+    Returns
+    -------
+    bytearray
+        The bytes of the rows (the cells laid side by side, each ``width`` bytes wide, in a buffer
+        reused from pass to pass, then its NUL bytes deleted by ``bytearray.translate``).
+    """
     if n == 0:
         return bytearray()
     merged: list = []
@@ -144,33 +179,44 @@ def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
 
 
 def csv_text(columns: list) -> list:
-    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows (a float column of
-    few distinct values is looked at once, its distinct values formatted once for all pieces)."""
+    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows.
+
+    A float column of few distinct values is looked at once, its distinct values formatted once for
+    all pieces; the other float columns of a piece are formatted together (:func:`float_cells_many`).
+    """
     n = len(columns[0].values) if columns else 0
     seps = [b","] * (len(columns) - 1) + [b"\n"]
     parts = [_column_source(col.values, col.legend, sep) for col, sep in zip(columns, seps)]
-    return [
-        join_rows([c for part in parts for c in part(lo, min(lo + ROWS_PER_PASS, n))], min(ROWS_PER_PASS, n - lo))
-        for lo in range(0, n, ROWS_PER_PASS)
-    ]
+    pieces = []
+    for lo in range(0, n, ROWS_PER_PASS):
+        hi = min(lo + ROWS_PER_PASS, n)
+        cells = {}
+        for sep in set(seps):  # the float columns with this separator, together
+            ks = [k for k, p in enumerate(parts) if p is None and seps[k] == sep]
+            cells.update(zip(ks, float_cells_many([columns[k].values[lo:hi] for k in ks], sep)))
+        row = [c for k, p in enumerate(parts) for c in (cells[k] if p is None else p(lo, hi))]
+        pieces.append(join_rows(row, hi - lo))
+    return pieces
 
 
 def _column_source(values: np.ndarray, legend, sep: bytes):
-    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`)."""
-    if legend is None and values.dtype.kind == "f" and values.size >= 64:
-        few = repeated_values(values, sep)
-        if few is not None:
-            code, texts = few
-            words, width = text_cell(texts)
-            return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
-        return lambda lo, hi: float_cells(values[lo:hi], few=False, sep=sep)
+    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`);
+    None for a float column to be formatted with the others."""
+    if legend is None and values.dtype.kind == "f":
+        few = repeated_values(values, sep) if values.size >= 64 else None
+        if few is None:
+            return None
+        code, texts = few
+        words, width = text_cell(texts)
+        return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
     return lambda lo, hi: column_cells(values[lo:hi], legend, sep)
 
 
 def write_bytes(fh, data) -> None:
-    """Write ASCII ``data`` to a text or binary file object."""
+    """Write ASCII ``data`` to a text or binary file object (to a text file's binary buffer where the
+    text layer would not change newlines)."""
     buffer = getattr(fh, "buffer", None)
-    if buffer is not None:
+    if buffer is not None and os.linesep == "\n":
         fh.flush()
         buffer.write(data)
     elif isinstance(fh, io.TextIOBase):
