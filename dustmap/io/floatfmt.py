@@ -257,22 +257,22 @@ def exact_available() -> bool:
     return got == list(map(repr, x.tolist()))
 
 
+def _split(x: np.ndarray, unit: int):
+    """``x // unit`` and the remainder ``x - unit * (x // unit)`` (two new arrays, no other temporaries)."""
+    q = x // unit
+    r = q * unit
+    np.subtract(x, r, out=r)
+    return q, r
+
+
 def _digits(G: np.ndarray):
     """The 17 digits of ``G`` as three little-endian words (digit ``j`` in byte ``j``, bytes 17..23 '0'),
     and the number of significant digits."""
     _, groups, tz = _tables()
-    top = G // 10**16
-    rest = top * 10**16
-    np.subtract(G, rest, out=rest)
-    hi = rest // 10**8
-    lo = hi * 10**8
-    np.subtract(rest, lo, out=lo)
-    a = hi // 10**4
-    b = a * 10**4
-    np.subtract(hi, b, out=b)
-    c = lo // 10**4
-    d = c * 10**4
-    np.subtract(lo, d, out=d)
+    top, rest = _split(G, 10**16)
+    hi, lo = _split(rest, 10**8)
+    a, b = _split(hi, 10**4)
+    c, d = _split(lo, 10**4)
     w0 = top.view(np.uint64)
     w0 += np.uint64(_ZERO)
     w0 |= groups[a] << np.uint64(8)
