@@ -25,7 +25,7 @@ import numpy as np
 
 from .floatfmt import float_cells, float_cells_many, repeated_values, text_cell
 
-__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_rows", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
+__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
 
 #: Rows formatted together (a few MB of temporaries).
 ROWS_PER_PASS = 8192
@@ -168,14 +168,6 @@ def join_rows(cells: list, n: int) -> bytearray:
         pos += width
     del big
     return buf.translate(None, b"\0")
-
-
-def csv_rows(columns: list, lo: int, hi: int) -> bytearray:
-    """CSV rows ``lo:hi`` of ``columns`` (objects with ``values`` and ``legend``), newline-terminated."""
-    cells: list = []
-    for k, col in enumerate(columns):
-        cells += column_cells(col.values[lo:hi], col.legend, b"," if k < len(columns) - 1 else b"\n")
-    return join_rows(cells, hi - lo)
 
 
 def csv_text(columns: list) -> list:
