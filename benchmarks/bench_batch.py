@@ -4,6 +4,12 @@ Each format's time is the in-process command (start-up excluded: the
 command's ``main`` is called with ``standalone_mode=False``) on the same rows
 as one library ``classify`` call; the ratio is library time / command time
 (1 = as fast as the library).  Input: an ``.npz`` of the benchmark sample.
+Each run writes a new file (the previous run's output is deleted, untimed:
+on this machine's ext4 with ``discard`` replacing a large file costs its
+unlink).  Per format the **write floor** is also measured: the same bytes,
+already in memory, written to a new file in the same folder and renamed
+(best of the same repeats), the I/O alone without any formatting; the
+ratio a format could reach at most is library time / write floor.
 """
 
 from __future__ import annotations
@@ -61,15 +67,47 @@ def run(ctx: Context) -> dict:
         out = {"n": n, "library_s": lib, "formats": {}}
         for name, (suffix, extra) in FORMATS.items():
             target = os.path.join(d, "out" + suffix)
-            times = [_cli(["classify", "--input", str(src), "-o", target, "-q", *extra]) for _ in range(reps)]
+            times = _fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, reps)
             size = os.path.getsize(target)
-            out["formats"][name] = {"seconds": min(times), "ratio": lib / min(times), "bytes_per_row": size / n}
-            ctx.log(f"batch {name}: {min(times):.2f} s for {n:.0e} rows = {lib / min(times):.3f} x the library, {size / n:.0f} B/row")
-        t_out = min(_cli(["outcome", "--input", str(src), "-o", os.path.join(d, "o.npz"), "-q"]) for _ in range(reps))
+            floor = _write_floor(target, reps)
+            out["formats"][name] = {"seconds": min(times), "ratio": lib / min(times), "bytes_per_row": size / n,
+                                    "write_floor_s": floor, "ratio_at_most": lib / floor}
+            ctx.log(f"batch {name}: {min(times):.2f} s for {n:.0e} rows = {lib / min(times):.3f} x the library, {size / n:.0f} B/row; "
+                    f"writing those bytes alone {floor:.2f} s (at most {lib / floor:.3f} x)")
+            os.unlink(target)
+        o_npz = os.path.join(d, "o.npz")
+        t_out = min(_fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, reps))
         t_lib_out = min(_timed(lambda: dustmap.outcome(*rows, ctx.params)) for _ in range(reps))
         out["outcome_npz"] = {"seconds": t_out, "library_outcome_s": t_lib_out, "ratio": t_lib_out / t_out}
         ctx.log(f"batch outcome npz: {t_out:.2f} s = {t_lib_out / t_out:.3f} x library outcome")
     return out
+
+
+def _fresh(args: list, target: str, reps: int) -> list:
+    """Times of ``reps`` runs of the command, each writing ``target`` anew (the old one deleted, untimed)."""
+    times = []
+    for _ in range(reps):
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(target)
+        times.append(_cli(args))
+    return times
+
+
+def _write_floor(path: str, reps: int) -> float:
+    """Best time to write the bytes of ``path`` (read into memory first) to a new file beside it and rename it."""
+    data = Path(path).read_bytes()
+    tmp, dst = path + ".floor.tmp", path + ".floor"
+    best = float("inf")
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        with open(tmp, "wb") as fh:
+            view = memoryview(data)
+            for lo in range(0, len(view), 1 << 22):  # 4 MiB writes, as the command writes pieces
+                fh.write(view[lo: lo + (1 << 22)])
+        os.replace(tmp, dst)
+        best = min(best, time.perf_counter() - t0)
+        os.unlink(dst)
+    return best
 
 
 def _timed(fn) -> float:

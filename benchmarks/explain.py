@@ -230,6 +230,52 @@ def _pairs_kernel(res: dict) -> str:
     )
 
 
+def _batch(name: str):
+    """Explanation of one batch-format target: its time, bytes per row and the write floor of those bytes."""
+
+    def text(res: dict) -> str:
+        b = res.get("batch_formats") or {}
+        f = (b.get("formats") or {}).get(name)
+        if f is None:
+            return "not measured."
+        floor = f.get("write_floor_s")
+        out = (
+            f"`dustmap classify --input in.npz -o out` ({name}) on {b['n']:.0e} rows: {f['seconds']:.2f} s against "
+            f"{b['library_s']:.3f} s for the library's `classify` of the same rows ({f['ratio']:.3f}x), "
+            f"{f['bytes_per_row']:.0f} bytes per row."
+        )
+        if floor is not None:
+            out += (
+                f"  Writing those bytes alone (in memory, to a new file in the same folder, renamed) takes {floor:.2f} s, "
+                f"so no formatting could bring this format above {f['ratio_at_most']:.2f}x on this disk."
+            )
+        return out + _BATCH_WHY.get(name, "")
+
+    return text
+
+
+#: what each batch format's remaining time is, beyond the numbers.
+_BATCH_WHY = {
+    "npz": "  The archive is written in one pass: int8 codes with legends, each chunk's columns straight into their "
+           "place in the ZIP64 file (no second copy); the input's stored members are read in place and their CRC-32s "
+           "combined without re-reading.  The rest is building the output columns from the Classification.",
+    "csv": "  The float columns (the echoed input: five floats of up to 24 characters per row) are formatted "
+           "exactly as `repr` would, vectorized (dustmap/io/floatfmt.py), and the rows joined from fixed-width "
+           "byte cells (dustmap/io/textrows.py): the time is a few dozen whole-array passes per float column plus "
+           "the byte-proportional join.",
+    "csv --no-echo": "  Without the echo only the probabilities (few distinct values, formatted once) and the codes "
+                     "remain: the join of the cells dominates.",
+    "jsonl": "  Each line is a self-describing record of the JSON contract (docs/cli.md): the meta (schema, version, "
+             "parameter set and digest), the input echo, both bodies, the outcome list; about 760 bytes.  The text "
+             "is built column-wise without a Python loop per row (byte-identical to `json.dumps` of each record), "
+             "but its byte-proportional steps (joining the cells, inserting the meta after each newline, splicing "
+             "the longer outcome lists) cost ~2 ns per byte, ~1.5 s per 1e6 rows, before any write.  0.1x needs "
+             "records of ~250 bytes: that is a schema choice (meta once in a header, no duplicated echo), not a "
+             "speed-up of this one.",
+    "jsonl --no-echo": "",
+}
+
+
 #: target key -> explanation function.
 EXPLAIN = {
     "kernel_speedup": _kernel_speedup,
@@ -247,6 +293,10 @@ EXPLAIN = {
     "exact_all_panels": _exact_all_panels,
     "exact_boundary_error": _exact_boundary_error,
     "startup_ratio": _startup_ratio,
+    "batch_npz": _batch("npz"),
+    "batch_csv": _batch("csv"),
+    "batch_csv_no_echo": _batch("csv --no-echo"),
+    "batch_jsonl": _batch("jsonl"),
 }
 
 

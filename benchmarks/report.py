@@ -313,9 +313,35 @@ def _speed_md(res: dict) -> list[str]:
     ]
 
 
+def _batch_md(res: dict) -> list[str]:
+    """Issue 9, I/O side: the CLI batch per output format (the table docs/cli.md points to)."""
+    b = res.get("batch_formats")
+    if not b:
+        return []
+    L = [
+        "## CLI batch by format",
+        "",
+        f"`dustmap classify --input in.npz -o out.<suffix> -q` on {b['n']:.0e} rows of the sample, in-process (start-up "
+        f"excluded), best of the repeats, each writing a new file; library `classify` of the same rows {b['library_s']:.3f} s.  "
+        "*Write floor*: the same bytes written from memory to a new file and renamed; *at most*: library time / write floor.",
+        "",
+        "| output | seconds | x library | bytes/row | write floor (s) | at most (x) |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for name, f in b["formats"].items():
+        floor = f.get("write_floor_s")
+        L.append(f"| {name} | {f['seconds']:.2f} | {f['ratio']:.3f} | {f['bytes_per_row']:.0f} | "
+                 + (f"{floor:.2f} | {f['ratio_at_most']:.2f} |" if floor is not None else "- | - |"))
+    o = b.get("outcome_npz")
+    if o:
+        L += ["", f"`dustmap outcome --input in.npz -o out.npz`: {o['seconds']:.2f} s against {o['library_outcome_s']:.3f} s "
+                  f"for the library's `outcome` ({o['ratio']:.3f}x)."]
+    return L + [""]
+
+
 def render_markdown(res: dict) -> str:
     """The whole of docs/performance.md."""
-    L = _head(res) + _measured(res) + _where(res) + _speed_md(res)
+    L = _head(res) + _measured(res) + _where(res) + _speed_md(res) + _batch_md(res)
     if "accuracy" in res:
         L.extend(_accuracy_md(res))
     return "\n".join(L).rstrip() + "\n"

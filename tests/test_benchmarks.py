@@ -84,10 +84,14 @@ def test_quick_benchmark(tmp_path):
     assert ex["all_seconds"] > 0 and ex["all_best_seconds"] <= ex["all_seconds"]
     assert set(ex["panels"]) == {"pP", "pC"} and ex["err_max_dex"] < 1e-9
     assert res["batch_scaling"]["classify"][0]["batch"] == 1
+    for name, f in res["batch_formats"]["formats"].items():  # each format's I/O floor, and no leftovers
+        assert 0 < f["write_floor_s"] and f["ratio_at_most"] > 0 and f["bytes_per_row"] > 10, name
     md = (tmp_path / "performance.md").read_text()
     assert "| benchmark | measured | target | verdict | margin |" in md
     assert "python benchmarks/run.py" in md
     assert "| exact | (exact) |" in md and "exact geometry of all eight panels" in md
+    assert "## CLI batch by format" in md and "| jsonl |" in md  # the section docs/cli.md points to
+    assert "(missed). \n" not in md and "(met). \n" not in md  # every target is explained
     png = (tmp_path / "speed_accuracy.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     after = {p: p.stat().st_mtime_ns for p in committed if p.exists()}
