@@ -5,6 +5,7 @@ Library entry points::
     from dustmap import classify, outcome, load_params
     c = classify(m1, m2, v, phi1, phi2)      # types and outcome labels, vectorized
     o = outcome(m1, m2, v, phi1, phi2)       # plus products of every outcome
+    d = draw(o, rng)                         # one outcome per collision, drawn (Monte Carlo codes)
     pairs = Pairs(m1, m2, phi1, phi2)        # fixed pairs, new velocities each step
     c = pairs.classify(v)                    # == classify(m1, m2, v, phi1, phi2)
 
@@ -16,6 +17,7 @@ are documented in ``docs/model.md``; the package layout in
 
 from .model.classify import Classification, InputError, classify
 from .model.collision_types import TYPES
+from .model.draw import Draw, draw
 from .model.outcome import Outcome, outcome
 from .model.outcomes import GROWTH, LABELS, OUTCOMES
 from .model.params import ParameterError, Params, available_params, load_params
@@ -26,6 +28,7 @@ __version__ = "0.1.0"
 __all__ = [
     "classify",
     "outcome",
+    "draw",
     "Pairs",
     "load_params",
     "available_params",
@@ -33,6 +36,7 @@ __all__ = [
     "Classification",
     "Outcome",
     "Products",
+    "Draw",
     "InputError",
     "ParameterError",
     "TYPES",
