@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .outcome import Outcome
 from .outcomes import GROWTH, LABEL_CODES
 from .products import PRODUCT_FIELDS, Products
 
@@ -110,6 +111,8 @@ def draw(o, u) -> Draw:
     >>> dustmap.LABELS[int(dustmap.draw(o, 0.5).label)], dustmap.LABELS[int(dustmap.draw(o, 0.9).label)]
     ('S2', 'B2')
     """
+    if not isinstance(o, Outcome):
+        raise TypeError(f"draw: needs an Outcome (dustmap.outcome or Pairs.outcome), got {type(o).__name__}")
     c = o.classification
     shape = np.shape(c.label)
     if shape == ():

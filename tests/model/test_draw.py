@@ -173,3 +173,17 @@ def test_the_readme_example_runs():
     assert L[int(d.label)] in ("S2", "B2") and float(d.products.total_mass) == pytest.approx(1e-3 + 5e-2, rel=1e-15)
     p_stick = float(dustmap.classify(*PP_S2_B2).p_label)
     assert d.probability == (p_stick if L[int(d.label)] == "S2" else 1.0 - p_stick)
+
+
+def test_a_classification_is_not_an_outcome():
+    with pytest.raises(TypeError, match="draw: needs an Outcome"):
+        dustmap.draw(dustmap.classify(*PP_S2_B2), 0.5)
+
+
+def test_pairs_outcomes_draw_like_outcome():
+    s = _sample(50)
+    pairs = dustmap.Pairs(s[0], s[1], s[3], s[4])
+    a, b = dustmap.draw(pairs.outcome(s[2]), 0.7), dustmap.draw(dustmap.outcome(*s), 0.7)
+    for name in ("label", "branch", "probability", "growth"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    np.testing.assert_array_equal(a.products.mass, b.products.mass)
