@@ -18,6 +18,7 @@ are documented in ``docs/model.md``; the package layout in
 from .model.classify import Classification, InputError, classify
 from .model.collision_types import TYPES
 from .model.draw import Draw, draw
+from .model.fragments import fragment_mass_below, fragment_mass_in_bins
 from .model.outcome import Outcome, outcome
 from .model.outcomes import GROWTH, LABELS, OUTCOMES
 from .model.params import ParameterError, Params, available_params, load_params
@@ -29,6 +30,8 @@ __all__ = [
     "classify",
     "outcome",
     "draw",
+    "fragment_mass_in_bins",
+    "fragment_mass_below",
     "Pairs",
     "load_params",
     "available_params",
