@@ -21,7 +21,7 @@ from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
 from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
 from .floatfmt import float_cells, int_cells, used_bytes
-from .textrows import ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
+from .textrows import MARK, ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
 
 __all__ = ["classification_lines", "classification_jsonl"]
 
@@ -57,9 +57,13 @@ def classification_lines(
 
 def classification_jsonl(
     c, start_row: int | None = None, meta_text: str | None = None, echo: bool = True, support: bool = False,
-    sep: bytes = b"\n",
+    sep: bytes = b"\n", outcome_lists=None,
 ) -> list[tuple[bytes, memoryview]]:
     """The records of :func:`classification_lines` as ASCII text, a few thousand at a time.
+
+    ``outcome_lists``, a function of ``(lo, hi)`` giving the ``outcomes`` texts of rows
+    ``lo:hi`` (a list of bytes), replaces the classification's own lists (the outcome
+    records of :mod:`dustmap.io.outcomelines`).
 
     Returns
     -------
@@ -73,7 +77,7 @@ def classification_jsonl(
     for lo in range(0, n, ROWS_PER_PASS):
         hi = min(lo + ROWS_PER_PASS, n)
         cols = _Cols(c, lo, hi)
-        cell, tails = _outcomes(cols)
+        cell, tails = _outcomes(cols) if outcome_lists is None else (MARK, outcome_lists(lo, hi))
         rows = join_rows(_row_cells(cols, None if start_row is None else start_row + lo, echo, support, cell), hi - lo)
         text = splice(bytes(rows), tails).replace(b"\n", sep + head)  # the next record's head after each
         passes.append((head, memoryview(text)[: len(text) - len(sep) - len(head)]))

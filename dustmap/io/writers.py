@@ -75,19 +75,16 @@ class BatchSpec:
 
     def json_text(self, chunk: Chunk, result, sep: bytes) -> list:
         """The JSON text of the rows' records (with the meta keys and the row number) joined by ``sep``, in pieces."""
+        meta_text = meta_json(self.kind, self.params)
         if self.kind == "classify":
             from .jsonlines import classification_jsonl
 
-            meta_text = meta_json(self.kind, self.params)
             passes = classification_jsonl(result, chunk.start, meta_text, self.echo, self.support, sep)
-            return [p for head, body in passes for p in (sep, head, body)][1:]
-        from .records import outcome_record
+        else:
+            from .outcomelines import outcome_jsonl
 
-        m = self.meta(table=False)
-        return [sep.decode().join(
-            json.dumps(outcome_record(result, self.params, i, m, chunk.start + i, self.echo, self.support), allow_nan=False)
-            for i in range(len(chunk))
-        ).encode("ascii")]
+            passes = outcome_jsonl(result, self.params, chunk.start, meta_text, self.echo, self.support, sep)
+        return [p for head, body in passes for p in (sep, head, body)][1:]
 
 
 _SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".jsonl": "jsonl", ".ndjson": "jsonl", ".npz": "npz"}
