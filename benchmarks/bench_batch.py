@@ -80,6 +80,14 @@ def run(ctx: Context) -> dict:
         t_lib_out = min(_timed(lambda: dustmap.outcome(*rows, ctx.params)) for _ in range(reps))
         out["outcome_npz"] = {"seconds": t_out, "library_outcome_s": t_lib_out, "ratio": t_lib_out / t_out}
         ctx.log(f"batch outcome npz: {t_out:.2f} s = {t_lib_out / t_out:.3f} x library outcome")
+        out["outcome_text"] = {}
+        for suffix in (".csv", ".jsonl"):  # informational (no target): one run each, they take seconds
+            target = os.path.join(d, "o" + suffix)
+            t = _fresh(["outcome", "--input", str(src), "-o", target, "-q"], target, 1)[0]
+            size = os.path.getsize(target)
+            out["outcome_text"][suffix[1:]] = {"seconds": t, "ratio": t_lib_out / t, "bytes_per_row": size / n}
+            ctx.log(f"batch outcome {suffix[1:]}: {t:.2f} s = {t_lib_out / t:.3f} x library outcome, {size / n:.0f} B/row")
+            os.unlink(target)
     return out
 
 

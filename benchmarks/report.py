@@ -335,7 +335,10 @@ def _batch_md(res: dict) -> list[str]:
     o = b.get("outcome_npz")
     if o:
         L += ["", f"`dustmap outcome --input in.npz -o out.npz`: {o['seconds']:.2f} s against {o['library_outcome_s']:.3f} s "
-                  f"for the library's `outcome` ({o['ratio']:.3f}x)."]
+                  f"for the library's `outcome` ({o['ratio']:.3f}x)"
+              + "".join(f"; `-o out.{k}` {t['seconds']:.2f} s ({t['ratio']:.3f}x, {t['bytes_per_row']:.0f} B/row)"
+                        for k, t in (b.get("outcome_text") or {}).items())
+              + " (no targets: the products make an outcome row 4-10 times a classify row)."]
     return L + [""]
 
 
