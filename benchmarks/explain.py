@@ -78,7 +78,19 @@ def _classify_vs_scalar(res: dict) -> str:
            "kernel is (see below)."
            if not t["classify_vs_scalar"]["pass"] else ".")
         + f"  Agreement of the two on the subsample (type and outcome labels): {orc['agreement'] * 100:.2f}%."
+        + _kernel_vs_oracle(res)
     )
+
+
+def _kernel_vs_oracle(res: dict) -> str:
+    """The same ratio for the compiled kernel (``dustmap[fast]``), where it was measured."""
+    k = res.get("kernel") or {}
+    if not k.get("available") or not k.get("speed"):
+        return ""
+    big = max(k["speed"], key=lambda s: s["n"])
+    ratio = res["oracle"]["per_collision_s"] * 1e9 / big["kernel_ns"]
+    return (f"  With the compiled kernel (`dustmap[fast]`, {big['kernel_ns']:.1f} ns per collision at {big['n']:.0e}) the "
+            f"ratio is {ratio:.0f}x; the target's verdict is the numpy path's, which every install has.")
 
 
 def _outcome_throughput(res: dict) -> str:
