@@ -113,6 +113,8 @@ def measure_startup(repeats: int = 7, cases: dict[str, list[str]] | None = None,
 def run(ctx) -> dict:
     """The benchmark-suite entry (:mod:`benchmarks.run`): start-up ratios and the worst dustmap case."""
     quick_cases = {k: CASES[k] for k in CASES if "json" in k}
+    if hasattr(os, "sync"):  # the earlier steps' output files (GBs) are not written back while processes start
+        os.sync()
     st = measure_startup(repeats=ctx.cfg["startup_repeats"], cases=quick_cases if ctx.quick else None)
     st["source"] = "benchmarks/startup.py measure_startup()"
     worst = max((v, k) for k, v in st["ratios"].items() if k.startswith("dustmap"))
