@@ -1,27 +1,28 @@
 """The numpy pass of :meth:`dustmap.Pairs.classify`: comparisons and bitwise operations on the prepared tables.
 
-``p_label`` is first set to 1 in one pass over the whole array.  Then the
-pairs are done in chunks that stay in cache (:data:`CHUNK`).  For each
+The pairs are done in chunks that stay in cache (:data:`CHUNK`).  For each
 chunk, :func:`main_pass`
 
 1. copies the velocities into the result's ``v`` and checks them (two
    reductions of the chunk);
-2. starts the two packed output bytes from the lowest interval's (``p0``)
-   and, per breakpoint row r, XORs in ``x[r]`` where ``v >= bp[r]``:
-   ``-(v >= bp)`` as a byte is 0 or all ones, so ``out ^= mask & x[r]`` is
-   branch-free (:class:`~dustmap.model.pairs_table.PairTable` explains why
-   that is the interval's outcome).  A row that few pairs fill
-   (:data:`SPARSE`) is done on those pairs only;
+2. starts the two packed output bytes from the lowest interval's (``p0``,
+   broadcast from one column where all pairs of the chunk share it) and, per
+   breakpoint row r, XORs in ``x[r]`` where ``v >= bp[r]``: the comparison
+   as a byte is 0 or 1, so ``out ^= x[r] * (v >= bp[r])`` is branch-free
+   (:class:`~dustmap.model.pairs_table.PairTable` explains why that is the
+   interval's outcome).  A row that no pair of the chunk fills is skipped, a
+   row that few pairs fill at all (:data:`SPARSE`) is done on those pairs
+   only;
 3. for the pairs whose outcome depends on the Exp 18 polygon, checks that no
    velocity lies in a crossing's guard band, and takes the outcome of those
    that do from numpy's log10 v (:meth:`~dustmap.model.pairs_table.Polygon.exact`);
 4. unpacks the four int8 outputs (:func:`~dustmap.model.pairs_table.unpack`);
-5. sets ``p_label`` of the pairs with a probability to it where their
-   ``alt_label`` is set (as classify).
+5. sets ``p_label`` to 1, and that of the pairs with a probability to it
+   where their ``alt_label`` is set (as classify).
 
-Comparisons, XORs and copies only: every output is the table's, bit for bit.
-The subsets of steps 2, 3 and 5 are indexed within the chunk, so that their
-gathers and scatters hit the cache (:class:`ChunkPlan`).
+Comparisons, XORs, products by 0 or 1 and copies only: every output is the
+table's, bit for bit.  The subsets of steps 2, 3 and 5 are indexed within the
+chunk, so that their gathers and scatters hit the cache (:class:`ChunkPlan`).
 """
 
 from __future__ import annotations
@@ -62,6 +63,12 @@ class ChunkPlan:
     ----------
     dense : list of int
         The breakpoint rows done on whole chunks.
+    rows : list of list of int
+        For each chunk, its dense rows that some pair of the chunk fills (a row
+        all +inf there changes nothing and is skipped).
+    p0 : list of ndarray or None
+        For each chunk, the one lowest-interval outcome (2, 1) of all its pairs
+        (then broadcast instead of reading ``table.p0``), or None.
     sparse : list of (_Subset, bp, x)
         The other rows: their pairs, breakpoints and XOR bytes (2, size).
     polygon, prob : _Subset or None
@@ -71,12 +78,17 @@ class ChunkPlan:
     def __init__(self, table, chunk):
         n = table.n
         self.chunk = chunk
-        filled = np.isfinite(table.bp).sum(axis=1)
+        starts = list(range(0, n, chunk))
+        finite = np.isfinite(table.bp)
+        filled = finite.sum(axis=1)
         self.dense = [r for r in range(table.k) if filled[r] >= SPARSE * n]
+        some = np.logical_or.reduceat(finite[self.dense], starts, axis=1) if self.dense and n else np.zeros((0, len(starts)), bool)
+        self.rows = [[r for i, r in enumerate(self.dense) if some[i, c]] for c in range(len(starts))]
+        self.p0 = [table.p0[:, s : s + 1] if np.all(table.p0[:, s : s + chunk] == table.p0[:, s : s + 1]) else None for s in starts]
         self.sparse = []
         for r in range(table.k):
             if r not in self.dense and filled[r]:
-                idx = np.flatnonzero(np.isfinite(table.bp[r]))
+                idx = np.flatnonzero(finite[r])
                 self.sparse.append((_Subset(idx, n, chunk), table.bp[r, idx], np.ascontiguousarray(table.x[r][:, idx])))
         self.polygon = None if table.polygon is None else _Subset(table.polygon.f, n, chunk)
         self.prob = _Subset(table.pidx, n, chunk) if table.pidx.size else None
@@ -95,9 +107,8 @@ def main_pass(table, v, vout, outs, prob) -> bool:
         plan = table.plan = ChunkPlan(table, CHUNK)
     n = table.n
     size = min(n, CHUNK)
-    mask, work = np.empty(size, dtype=bool), np.empty((2, 2, size), dtype=np.uint8)
+    mask, work = np.empty(size, dtype=np.uint8), np.empty((2, 2, size), dtype=np.uint8)
     flat = work[0].reshape(-1)  # the two output bytes of the chunk, row after row
-    prob.fill(1.0)  # one pass over the whole array (the chunks' probabilities are written below)
     for c, s in enumerate(range(0, n, CHUNK)):
         e = min(s + CHUNK, n)
         m = e - s
@@ -107,12 +118,11 @@ def main_pass(table, v, vout, outs, prob) -> bool:
         if not (_VLO <= vv.min() and vv.max() <= _VHI):  # NaN fails both
             return False
         acc, tmp, mk = work[0, :, :m], work[1, :, :m], mask[:m]
-        ng = mk.view(np.uint8)
-        start = table.p0[:, s:e]
-        for r in plan.dense:  # the outputs of interval j: p0 ^ x[0] ^ ... ^ x[j-1]
-            np.greater_equal(vv, table.bp[r, s:e], out=mk)
-            np.negative(ng, out=ng)  # 0 or 255 (all bits)
-            np.bitwise_and(ng, table.x[r, :, s:e], out=tmp)
+        hit = mk.view(bool)
+        start = table.p0[:, s:e] if plan.p0[c] is None else plan.p0[c]
+        for r in plan.rows[c]:  # the outputs of interval j: p0 ^ x[0] ^ ... ^ x[j-1]
+            np.greater_equal(vv, table.bp[r, s:e], out=hit)
+            np.multiply(table.x[r, :, s:e], mk, out=tmp)  # x[r] where v >= bp[r] (mk is 1), else 0
             np.bitwise_xor(start, tmp, out=acc)
             start = acc
         if start is not acc:
@@ -123,6 +133,7 @@ def main_pass(table, v, vout, outs, prob) -> bool:
             _bands(table.polygon, plan.polygon, c, vv, acc)
         unpack(acc, [o[s:e] for o in outs])
         pc = prob[s:e]
+        pc.fill(1.0)
         if plan.prob is not None:
             _probability(plan.prob, c, table.pval, outs[1][s:e], pc)
     return True

@@ -173,3 +173,23 @@ def test_the_table_layout(params):
     assert np.all(t.bp[1:] >= t.bp[:-1])  # ascending, the +inf padding last
     assert not np.any(t.x[np.broadcast_to(~np.isfinite(t.bp)[:, None, :], t.x.shape)])
     assert np.all(t.pval != 1.0) and np.all(np.diff(t.pidx) > 0)
+
+
+def test_chunks_without_a_row_and_the_lowest_outcome_read_or_broadcast(params, monkeypatch):
+    # pairs sorted by their number of breakpoints: the first chunks fill no high row (skipped there);
+    # each chunk's lowest-interval outcome broadcast from one column or read per pair gives the same
+    monkeypatch.setattr(pairs_pass, "CHUNK", 1000)
+    m1, m2, v, phi1, phi2 = make_sample(20_000, seed=61)
+    t = Pairs(m1, m2, phi1, phi2, params)._table
+    order = np.argsort(np.isfinite(t.bp).sum(axis=0), kind="stable")
+    args = [x[order] for x in (m1, m2, phi1, phi2)]
+    pairs = Pairs(*args, params)
+    rng = np.random.default_rng(10)
+    at = at_breakpoints(pairs._table, v[order], rng)
+    ws = [v[order], at, np.nextafter(at, 0), np.nextafter(at, np.inf)]
+    check_many(pairs, args, ws, params)
+    plan = pairs._table.plan
+    assert plan.chunk == 1000 and len(plan.rows[0]) < len(plan.dense) and plan.rows[-1] == plan.dense
+    assert all(p is not None for p in plan.p0)
+    plan.p0 = [None] * len(plan.p0)  # every chunk reads table.p0
+    check_many(pairs, args, ws, params)
