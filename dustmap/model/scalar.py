@@ -64,7 +64,7 @@ from .conditions import Undecided
 from .outcomes import LABEL_CODES, OUTCOMES
 from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, validate_inputs
 from .panels import PanelInputs, compile_first_rule, first_rule, growth_by_type, growth_code, lazy
-from .products import Products, b1_breakup, breakup_is_target
+from .products import PENDING_SLOTS, Products, b1_breakup, breakup_is_target
 
 __all__ = ["ScalarInputs", "scalar_inputs", "APPROX", "SAME_ON_FLOATS", "setup_of", "classify_floats", "outcome_floats"]
 
@@ -320,52 +320,50 @@ def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
     base = s.empty.copy()
     base["frag_phi"] = _ONE * phip
-    phi = _array((phit, phip, phit))  # the placeholders of empty_fields; copied before a branch changes them
+    none = (0.0, 0.0, 0.0, phit, phip, phit)  # the slots of empty_fields: mass0..2 and the placeholders phi0..2
     out = _new(cls)
     _SET_DICT(out, "__dict__", {
         "classification": klass,
-        "primary": _products(f, base, phi.copy(), phip),
-        "alternative": _empty(base, phi.copy()) if fa is None else _products(fa, base, phi.copy(), phip),
-        "breakup": _empty(base, phi) if fb is None else _products(fb, base, phi, phip),
+        "primary": _products(f, base, none, phip),
+        "alternative": _empty(base, none) if fa is None else _products(fa, base, none, phip),
+        "breakup": _empty(base, none) if fb is None else _products(fb, base, none, phip),
     })  # fmt: skip
     return out
 
 
-_array = np.array
-_Z3 = np.zeros(3)  # only ever copied
 _copysign = math.copysign
-_SLOTS = {f"{name}{i}": (name == "mass", i) for name in ("mass", "phi") for i in range(3)}
+_SLOT_INDEX = {f"{name}{i}": k * 3 + i for k, name in enumerate(("mass", "phi")) for i in range(3)}
 
 
-def _products(f: dict, base: dict, phi: np.ndarray, phip: float) -> Products:
+def _products(f: dict, base: dict, none: tuple, phip: float) -> Products:
     """A Products of numpy scalars from the fields ``f`` a products function set.
 
     ``base`` holds the values of the fields it does not set (as
-    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable), ``phi`` the
-    placeholder filling factors (phi_t, phi_p, phi_t), a (3,) array of the branch's own.
+    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable), ``none`` the
+    six slot values of an empty branch (mass0..2 and phi0..2).  The (3,) arrays ``mass`` and
+    ``phi`` are left pending (:class:`~dustmap.model.products._SlotArray`: made on first access).
     """
     d = base.copy()
-    d["mass"] = mass = _Z3.copy()
-    d["phi"] = phi
+    slots = list(none)
     for k, x in f.items():
-        slot = _SLOTS.get(k)
-        if slot is not None:  # mass0 .. phi2
-            (mass if slot[0] else phi)[slot[1]] = x
+        i = _SLOT_INDEX.get(k)
+        if i is not None:  # mass0 .. phi2
+            slots[i] = x
         elif k in _SCALAR_SET:
             if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
                 d[k] = _ONE * x
         elif k == "frag_phi" and x != phip:
             d[k] = _ONE * x
+    d[PENDING_SLOTS] = slots
     out = _new(Products)  # a frozen dataclass: set its __dict__ at once
     _SET_DICT(out, "__dict__", d)
     return out
 
 
-def _empty(base: dict, phi: np.ndarray) -> Products:
+def _empty(base: dict, none: tuple) -> Products:
     """The Products of an empty branch (no such outcome): as :func:`_products` of no fields."""
     d = base.copy()
-    d["mass"] = _Z3.copy()
-    d["phi"] = phi
+    d[PENDING_SLOTS] = none
     out = _new(Products)
     _SET_DICT(out, "__dict__", d)
     return out
