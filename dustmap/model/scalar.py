@@ -320,14 +320,13 @@ def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
     base = s.empty.copy()
     base["frag_phi"] = _ONE * phip
-    none = (0.0, 0.0, 0.0, phit, phip, phit)  # the slots of empty_fields: mass0..2 and the placeholders phi0..2
-    out = _new(cls)
-    _SET_DICT(out, "__dict__", {
-        "classification": klass,
-        "primary": _products(f, base, none, phip),
-        "alternative": _empty(base, none) if fa is None else _products(fa, base, none, phip),
-        "breakup": _empty(base, none) if fb is None else _products(fb, base, none, phip),
-    })  # fmt: skip
+    base[PENDING_SLOTS] = (0.0, 0.0, 0.0, phit, phip, phit)  # the slots of empty_fields: mass0..2, placeholders phi0..2
+    out = _new(cls)  # a frozen dataclass: fill its __dict__ (no per-field __setattr__)
+    d = out.__dict__
+    d["classification"] = klass
+    d["primary"] = _products(f, base, phip)
+    d["alternative"] = _products(fa, base, phip)
+    d["breakup"] = _products(fb, base, phip)
     return out
 
 
@@ -335,35 +334,30 @@ _copysign = math.copysign
 _SLOT_INDEX = {f"{name}{i}": k * 3 + i for k, name in enumerate(("mass", "phi")) for i in range(3)}
 
 
-def _products(f: dict, base: dict, none: tuple, phip: float) -> Products:
-    """A Products of numpy scalars from the fields ``f`` a products function set.
+def _products(f: dict | None, base: dict, phip: float) -> Products:
+    """A Products of numpy scalars from the fields ``f`` a products function set (None: an empty branch).
 
     ``base`` holds the values of the fields it does not set (as
-    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable), ``none`` the
-    six slot values of an empty branch (mass0..2 and phi0..2).  The (3,) arrays ``mass`` and
-    ``phi`` are left pending (:class:`~dustmap.model.products._SlotArray`: made on first access).
+    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable) and, under
+    :data:`~dustmap.model.products.PENDING_SLOTS`, the six slot values of an empty branch
+    (mass0..2, phi0..2).  The (3,) arrays ``mass`` and ``phi`` are left pending, made from the
+    slot values on first access (:class:`~dustmap.model.products._SlotArray`).
     """
-    d = base.copy()
-    slots = list(none)
+    out = _new(Products)  # a frozen dataclass: fill its __dict__
+    d = out.__dict__
+    d.update(base)
+    if f is None:
+        return out
+    slots = None
     for k, x in f.items():
         i = _SLOT_INDEX.get(k)
         if i is not None:  # mass0 .. phi2
+            if slots is None:
+                slots = d[PENDING_SLOTS] = list(base[PENDING_SLOTS])
             slots[i] = x
         elif k in _SCALAR_SET:
             if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
                 d[k] = _ONE * x
         elif k == "frag_phi" and x != phip:
             d[k] = _ONE * x
-    d[PENDING_SLOTS] = slots
-    out = _new(Products)  # a frozen dataclass: set its __dict__ at once
-    _SET_DICT(out, "__dict__", d)
-    return out
-
-
-def _empty(base: dict, none: tuple) -> Products:
-    """The Products of an empty branch (no such outcome): as :func:`_products` of no fields."""
-    d = base.copy()
-    d[PENDING_SLOTS] = none
-    out = _new(Products)
-    _SET_DICT(out, "__dict__", d)
     return out
