@@ -35,6 +35,7 @@ _np_cbrt = np.cbrt
 _np_power = np.power
 _np_log10 = np.log10
 _np_exp = np.exp
+_np_array = np.array
 
 
 def is_scalar(x) -> bool:
@@ -57,9 +58,23 @@ def sqrt(x):
     return math.sqrt(x) if type(x) is float else np.sqrt(x)
 
 
+_EXPONENTS: dict[float, np.ndarray] = {}  # exponent -> the same as a 0-d array (at most 256 kept)
+
+
 def power(x, y):
-    """``x ** y`` with numpy's ``power`` (also for a float base)."""
+    """``x ** y`` with numpy's ``power`` (also for a float base).
+
+    For a float base and exponent both go in as 0-d arrays (the exponent's made once): the same
+    loop as for Python floats, which numpy converts to 0-d arrays itself, in ~3/4 of the time.
+    """
     if type(x) is float:
+        if type(y) is float:
+            y0 = _EXPONENTS.get(y)
+            if y0 is None:
+                if len(_EXPONENTS) >= 256:
+                    _EXPONENTS.clear()
+                y0 = _EXPONENTS[y] = _np_array(y)
+            return float(_np_power(_np_array(x), y0))
         return float(_np_power(x, y))
     return _np_power(x, y)
 
