@@ -164,8 +164,10 @@ def _single(res: dict) -> str:
         f"{t['classify_default'] * 1e6:.2f} us ({s['default_vs_explicit']:.2f}x).  The scalar path "
         "(dustmap/model/scalar.py) runs the compiled rule table of the collision's own panel with early exit and "
         "thresholds in `math`; what remains above the oracle is the price of the result objects (a Classification "
-        "of 14 numpy scalars costs ~1 us to make; an Outcome adds three Products with two (3,) arrays each, "
-        "~1.5 us each) and of the bit-identical products (numpy's transcendental functions on floats, ~150 ns a call)."
+        "of 14 numpy scalars costs ~1 us to make) and of the bit-identical products (numpy's transcendental functions "
+        "on floats, ~100-400 ns a call).  `outcome` runs every branch's products functions in the call but makes a "
+        "branch's Products (two (3,) arrays and a dict of numpy scalars, ~1 us) when it is first read "
+        "(dustmap/model/pending.py): this time holds none of them; a caller adds ~1-2 us per branch it reads."
     )
 
 

@@ -293,10 +293,10 @@ def _speed_md(res: dict) -> list[str]:
         "are numpy scalars, not 0-d arrays: same dtype, shape (), ndim 0 and behaviour in every documented use "
         "(tests/model/test_scalar_path.py), 80 ns each to make instead of 200 ns.  The cost is Python object work, "
         "not the model: a Classification holds 14 numpy scalars (~1 us to make); an Outcome adds the shared products "
-        "functions (~3.5 us: numpy's `power`/`log10`/`exp` on a float, ~0.5-1 us a call against ~50 ns for `math`, "
+        "functions (~3 us: numpy's `power`/`log10`/`exp` on a float, ~0.1-0.5 us a call against ~50 ns for `math`, "
         "to stay bit-identical, and their generic array-or-float helpers) and three Products with two (3,) arrays "
-        "each (~4 us with the Outcome).  With `math` in the products `outcome` measured ~3.5x, still above 3x, so "
-        "the products stay numpy's bits (docs/model.md Sect. 8).",
+        "each (~1 us each), made when a branch is first read (dustmap/model/pending.py; the measured call reads "
+        "none).  The products stay numpy's bits (docs/model.md Sect. 8): `math` there would break the bit-identity.",
         f"* **Prepared pairs** (`dustmap.Pairs`, docs/grid-codes.md): preparing {q['n']:.0e} pairs "
         f"{q['prepare_s']:.2f} s; `Pairs.classify(v, out=)` {q['ratio']:.3f}x of a full `classify` of the same "
         f"collisions; DustPy-shaped ({q['dustpy']['pairs']} pairs) {q['dustpy']['ns_per_pair_step']:.1f} ns per pair and "

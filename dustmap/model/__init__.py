@@ -21,5 +21,6 @@ Modules, in dependency order (each imports only those above it):
 
 Helpers: :mod:`~dustmap.model.xmath` (functions bit-identical on floats and
 arrays), :mod:`~dustmap.model.conditions` (the language of the rule tables),
-:mod:`~dustmap.model.polygon` (the Exp 18 polygon).
+:mod:`~dustmap.model.polygon` (the Exp 18 polygon), :mod:`~dustmap.model.pending`
+(fields of a result object made on first access: the scalar path's Outcome).
 """

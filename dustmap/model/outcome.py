@@ -16,6 +16,7 @@ from . import classify as _cl
 from .classify import CHUNK, Classification, _default_params, as_floats, check_r_m, classify, scalar_path
 from .outcomes import LABEL_CODES, OUTCOMES
 from .params import Params
+from .pending import pending_fields
 from .products import PRODUCT_FIELDS, Bodies, Products, empty_products, store_fields
 
 __all__ = ["Outcome", "outcome", "outcome_of", "compute_products"]
@@ -56,6 +57,11 @@ class Outcome:
     is none) and ``breakup`` those of the B1 breakup variant of whichever
     branch is B1 (empty elsewhere).  Every product array has the shape of the
     input (``mass`` and ``phi`` with a trailing axis of 3 slots).
+
+    An Outcome of one collision (the scalar path) makes each branch's Products
+    when it is first read (:mod:`dustmap.model.pending`; the values are computed
+    in the call): the same objects and values, only ``vars()`` shows the pending
+    ones until then.
     """
 
     classification: Classification
@@ -65,6 +71,9 @@ class Outcome:
 
     def __len__(self) -> int:
         return len(self.classification)
+
+
+pending_fields(Outcome, "primary", "alternative", "breakup")  # one collision's: made on first access (scalar path)
 
 
 def _branches(c: Classification, p: Params, s: int, e: int) -> dict[str, dict]:

@@ -24,7 +24,6 @@ from .regions import in_exp4_region
 
 __all__ = [
     "Products",
-    "PENDING_SLOTS",
     "Bodies",
     "PRODUCT_FIELDS",
     "empty_products",
@@ -105,54 +104,6 @@ class Products:
         d = self.target_mass_change
         return np.where(d > 0, 0, np.where(d < 0, 2, 1)).astype(np.int8)
 
-    def __getstate__(self) -> dict:
-        """The fields (``mass`` and ``phi`` made first if they are pending: see :class:`_SlotArray`)."""
-        return _made(self)
-
-
-#: Key of a Products' ``__dict__`` holding the six slot values (mass0..2, phi0..2) while its
-#: ``mass`` and ``phi`` arrays are not made yet (the scalar path, :class:`_SlotArray`).
-PENDING_SLOTS = "_pending_slots"
-
-
-def _made(obj) -> dict:
-    """``obj.__dict__`` with ``mass`` and ``phi`` made from its pending slot values, if any."""
-    d = obj.__dict__
-    slots = d.get(PENDING_SLOTS)
-    if slots is not None:  # setdefault, then pop: a second thread finds the arrays of the first or its own equal ones
-        d.setdefault("mass", np.array(slots[:3], dtype=np.float64))
-        d.setdefault("phi", np.array(slots[3:], dtype=np.float64))
-        d.pop(PENDING_SLOTS, None)
-    return d
-
-
-class _SlotArray:
-    """``Products.mass`` / ``Products.phi`` of a Products whose arrays are pending.
-
-    A Products of one collision from the scalar path (:mod:`dustmap.model.scalar`) holds the
-    six slot values under :data:`PENDING_SLOTS` instead of the two (3,) arrays, which cost
-    most of its making and are often never read; the first access of either makes both
-    (float64, each its own, writable) and stores them as ordinary fields, and from then on
-    this descriptor is not consulted (an instance's own ``mass`` comes first: a non-data
-    descriptor).  Pickling and copying make them first (``Products.__getstate__``).
-    """
-
-    __slots__ = ("name",)
-
-    def __init__(self, name: str):
-        self.name = name
-
-    def __get__(self, obj, cls=None):
-        if obj is None:
-            return self
-        try:
-            return _made(obj)[self.name]
-        except KeyError:
-            raise AttributeError(f"{type(obj).__name__!r} object has no attribute {self.name!r}") from None
-
-
-Products.mass = _SlotArray("mass")  # set after @dataclass, so the fields keep no default
-Products.phi = _SlotArray("phi")
 
 
 @dataclass(frozen=True)

@@ -32,15 +32,19 @@ the stability cases and 1e5 random collisions, so any drift fails.
 Speed (docs/performance.md).  A call's cost is Python object work, not the
 model: validation, a :class:`ScalarInputs`, the rule function, a
 Classification of 14 numpy scalars (~1 us); an Outcome adds the products
-functions (numpy's ``power``/``log10``/``exp`` on a float, ~0.5-1 us a call,
-to stay bit-identical) and three Products of two (3,) arrays each.  What can
-be done once is done once: per parameter set (:func:`setup_of`: constants of
-Eqs. S1_threshold, S2_threshold and centrifugal, multiplied in the physics
-functions' order, so the same bits; the fields of an empty Products), per
-panel (the compiled rule function) and per collision (one np.array of the
-placeholder filling factors, copied into each branch; the ScalarInputs also
-serves as the products functions' bodies).  Numpy scalars are made as
-``_ONE * x`` (1.0 * x is exact), faster than ``np.float64(x)``.
+functions (numpy's ``power``/``log10``/``exp`` on a float, ~0.1-0.4 us a call,
+to stay bit-identical) and three Products of two (3,) arrays each (~1 us
+each).  The products functions all run in the call; the Products objects
+holding their values are made when a branch is first read
+(:mod:`dustmap.model.pending`: the fields each branch's function set wait in
+the Outcome), so a caller reading only ``primary`` does not pay for the
+other two.  What can be done once is done once: per parameter set
+(:func:`setup_of`: constants of Eqs. S1_threshold, S2_threshold and
+centrifugal, multiplied in the physics functions' order, so the same bits;
+the fields of an empty Products), per panel (the compiled rule function) and
+per collision (the ScalarInputs also serves as the products functions'
+bodies).  Numpy scalars are made as ``_ONE * x`` (1.0 * x is exact), faster
+than ``np.float64(x)``.
 
 Result types: the fields of :class:`~dustmap.Classification` and the scalar
 fields of :class:`~dustmap.Products` are numpy scalars (``np.int8``,
@@ -64,7 +68,8 @@ from .conditions import Undecided
 from .outcomes import LABEL_CODES, OUTCOMES
 from .classify import MASS_LIMITS, PHI_MIN, VELOCITY_LIMITS, Classification, validate_inputs
 from .panels import PanelInputs, compile_first_rule, first_rule, growth_by_type, growth_code, lazy
-from .products import PENDING_SLOTS, Products, b1_breakup, breakup_is_target
+from .pending import PENDING
+from .products import Products, b1_breakup, breakup_is_target
 
 __all__ = ["ScalarInputs", "scalar_inputs", "APPROX", "SAME_ON_FLOATS", "setup_of", "classify_floats", "outcome_floats"]
 
@@ -318,43 +323,44 @@ def outcome_floats(m1, m2, v, phi1, phi2, p, r_m, cls):
     f = OUTCOMES[label].products(b, p, False)
     fa = OUTCOMES[alt].products(b, p, False) if alt >= 0 else None
     fb = b1_breakup(f, b, p) if label == _B1 else b1_breakup(fa, b, p) if alt == _B1 else None
-    base = s.empty.copy()
-    base["frag_phi"] = _ONE * phip
-    base[PENDING_SLOTS] = (0.0, 0.0, 0.0, phit, phip, phit)  # the slots of empty_fields: mass0..2, placeholders phi0..2
     out = _new(cls)  # a frozen dataclass: fill its __dict__ (no per-field __setattr__)
     d = out.__dict__
     d["classification"] = klass
-    d["primary"] = _products(f, base, phip)
-    d["alternative"] = _products(fa, base, phip)
-    d["breakup"] = _products(fb, base, phip)
+    d[PENDING] = (_branch, (f, fa, fb, s, phip, phit))  # each branch's Products: made on its first access (pending.py)
     return out
 
 
 _copysign = math.copysign
+_array = np.array
+_Z3 = np.zeros(3)  # only ever copied
 _SLOT_INDEX = {f"{name}{i}": k * 3 + i for k, name in enumerate(("mass", "phi")) for i in range(3)}
+_BRANCH = {"primary": 0, "alternative": 1, "breakup": 2}
 
 
-def _products(f: dict | None, base: dict, phip: float) -> Products:
-    """A Products of numpy scalars from the fields ``f`` a products function set (None: an empty branch).
+def _branch(arg: tuple, name: str) -> Products:
+    """The Products of the branch ``name`` (of numpy scalars and two (3,) arrays of its own).
 
-    ``base`` holds the values of the fields it does not set (as
-    :func:`~dustmap.model.products.empty_fields`: shared numpy scalars, immutable) and, under
-    :data:`~dustmap.model.products.PENDING_SLOTS`, the six slot values of an empty branch
-    (mass0..2, phi0..2).  The (3,) arrays ``mass`` and ``phi`` are left pending, made from the
-    slot values on first access (:class:`~dustmap.model.products._SlotArray`).
+    ``arg`` is ``(f, fa, fb, setup, phip, phit)`` of :func:`outcome_floats`: the fields each
+    branch's products function set (None: an empty branch).  The fields it does not set keep
+    the values of :func:`~dustmap.model.products.empty_fields` (``setup.empty``: shared numpy
+    scalars, immutable; phi's placeholders phi_t, phi_p, phi_t).
     """
+    f, s, phip, phit = arg[_BRANCH[name]], arg[3], arg[4], arg[5]
     out = _new(Products)  # a frozen dataclass: fill its __dict__
     d = out.__dict__
-    d.update(base)
+    d.update(s.empty)
+    d["frag_phi"] = _ONE * phip
+    d["mass"] = mass = _Z3.copy()
+    d["phi"] = phi = _array((phit, phip, phit))
     if f is None:
         return out
-    slots = None
     for k, x in f.items():
         i = _SLOT_INDEX.get(k)
         if i is not None:  # mass0 .. phi2
-            if slots is None:
-                slots = d[PENDING_SLOTS] = list(base[PENDING_SLOTS])
-            slots[i] = x
+            if i < 3:
+                mass[i] = x
+            else:
+                phi[i - 3] = x
         elif k in _SCALAR_SET:
             if x != 0.0 or _copysign(1.0, x) < 0.0:  # zeros (not -0.0) keep the shared default
                 d[k] = _ONE * x
