@@ -105,7 +105,6 @@ class Products:
         return np.where(d > 0, 0, np.where(d < 0, 2, 1)).astype(np.int8)
 
 
-
 @dataclass(frozen=True)
 class Bodies:
     """The collisions a products function works on (projectile/target order): 1-D arrays, or floats for one."""

@@ -73,7 +73,9 @@ def power(x, y):
             if y0 is None:
                 if len(_EXPONENTS) >= 256:
                     _EXPONENTS.clear()
-                y0 = _EXPONENTS[y] = _np_array(y)
+                y0 = _np_array(y)
+                y0.flags.writeable = False  # shared
+                _EXPONENTS[y] = y0
             return float(_np_power(_np_array(x), y0))
         return float(_np_power(x, y))
     return _np_power(x, y)
