@@ -42,7 +42,7 @@ def run_single(ctx: Context) -> dict:
     p, pd = ctx.params, ctx.params.as_dict()
     k = 2_000 if ctx.quick else 20_000
     rows = list(zip(*(x[:k].tolist() for x in ctx.sample)))
-    classify, outcome = dustmap.classify, dustmap.outcome
+    classify, outcome, draw = dustmap.classify, dustmap.outcome, dustmap.draw
 
     def oracle():
         for r in rows:
@@ -60,13 +60,28 @@ def run_single(ctx: Context) -> dict:
         for r in rows:
             outcome(*r, p)
 
-    cls(), out()  # warm-up
-    t = interleaved({"oracle": oracle, "classify": cls, "classify_default": cls_default, "outcome": out}, 3 if ctx.quick else 7, k)
+    us = np.random.default_rng(1).random(k).tolist()
+
+    def out_drawn():  # a Monte Carlo step: the outcome, one branch drawn, its products read
+        for r, u in zip(rows, us):
+            d = draw(outcome(*r, p), u)
+            d.products.mass, d.products.frag_mass
+
+    def out_all():  # every branch's products read
+        for r in rows:
+            o = outcome(*r, p)
+            o.primary.mass, o.alternative.mass, o.breakup.mass
+
+    cls(), out(), out_drawn(), out_all()  # warm-up
+    t = interleaved({"oracle": oracle, "classify": cls, "classify_default": cls_default, "outcome": out,
+                     "outcome_drawn": out_drawn, "outcome_all_read": out_all}, 3 if ctx.quick else 7, k)
     res = {
         "n": k,
         "per_call_s": t,
         "classify_vs_oracle": t["classify"] / t["oracle"],
         "outcome_vs_oracle": t["outcome"] / t["oracle"],
+        "outcome_drawn_vs_oracle": t["outcome_drawn"] / t["oracle"],
+        "outcome_all_read_vs_oracle": t["outcome_all_read"] / t["oracle"],
         "default_vs_explicit": t["classify_default"] / t["classify"],
         "scalar_per_second": 1.0 / t["classify"],
         "what": "one collision per call with Python floats (the scalar path), the first collisions of the sample, "
@@ -75,7 +90,8 @@ def run_single(ctx: Context) -> dict:
     ctx.log(
         f"single calls: oracle {t['oracle'] * 1e6:.2f} us, classify {t['classify'] * 1e6:.2f} us "
         f"({res['classify_vs_oracle']:.2f}x), outcome {t['outcome'] * 1e6:.2f} us ({res['outcome_vs_oracle']:.2f}x), "
-        f"default params {res['default_vs_explicit']:.2f}x"
+        f"default params {res['default_vs_explicit']:.2f}x; outcome + draw + the drawn products read "
+        f"{res['outcome_drawn_vs_oracle']:.2f}x, outcome + all three branches read {res['outcome_all_read_vs_oracle']:.2f}x"
     )
     return res
 

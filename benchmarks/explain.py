@@ -180,6 +180,11 @@ def _single(res: dict) -> str:
         "on floats, ~100-400 ns a call).  `outcome` runs every branch's products functions in the call but makes a "
         "branch's Products (two (3,) arrays and a dict of numpy scalars, ~1 us) when it is first read "
         "(dustmap/model/pending.py): this time holds none of them; a caller adds ~1-2 us per branch it reads."
+        + (f"  What a caller pays with the reads: a Monte Carlo step (`outcome`, `dustmap.draw` of one branch, its "
+           f"products read) {t['outcome_drawn'] * 1e6:.2f} us ({s['outcome_drawn_vs_oracle']:.2f}x the oracle); "
+           f"`outcome` with all three branches read {t['outcome_all_read'] * 1e6:.2f} us "
+           f"({s['outcome_all_read_vs_oracle']:.2f}x).  The target's number is the call alone."
+           if "outcome_drawn" in t else "")
     )
 
 

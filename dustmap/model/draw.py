@@ -33,6 +33,8 @@ _YELLOW, _RED = GROWTH.index("yellow"), GROWTH.index("red")
 
 #: The branches of :func:`branch_probabilities`, in drawing order.
 BRANCHES = ("primary", "primary_breakup", "alternative", "alternative_breakup")
+#: The Outcome field holding each branch's products.
+_BRANCH_FIELD = ("primary", "breakup", "alternative", "breakup")
 
 
 @dataclass(frozen=True)
@@ -114,9 +116,9 @@ def draw(o, u) -> Draw:
     if not isinstance(o, Outcome):
         raise TypeError(f"draw: needs an Outcome (dustmap.outcome or Pairs.outcome), got {type(o).__name__}")
     c = o.classification
-    shape = np.shape(c.label)
-    if shape == ():
+    if not isinstance(c.label, np.ndarray):  # one collision (the scalar path's numpy scalars)
         return _draw_one(o, u)
+    shape = c.label.shape
     prob = branch_probabilities(c)
     cum = np.cumsum(prob, axis=-1)
     last = 3 - np.argmax(prob[..., ::-1] > 0, axis=-1)  # the last branch of positive probability
@@ -139,34 +141,37 @@ def draw(o, u) -> Draw:
     return Draw(label=label, breakup=brk, growth=growth, probability=p, branch=k.astype(np.int8), products=products)
 
 
+_I8 = {i: np.int8(i) for i in range(-1, 16)}
+_BOOL = (np.False_, np.True_)
+
+
 def _draw_one(o, u) -> Draw:
     """:func:`draw` of a single collision (numpy scalars, as the scalar path returns them): the same
     floating-point operations in Python floats, and the drawn branch's own Products object."""
     c = o.classification
-    if isinstance(u, np.random.Generator):
-        u = u.random()
-    elif not isinstance(u, float):
-        u = float(_uniforms(u, ()))
+    if type(u) is not float:
+        u = u.random() if isinstance(u, np.random.Generator) else float(_uniforms(u, ()))
     if not 0.0 <= u < 1.0:
         raise ValueError("draw: u must be uniform numbers in [0, 1)")
-    pl, pf = float(c.p_label), float(c.p_frag)
+    pl, pf = float(c.p_label), c.p_frag
     lab, alt = int(c.label), int(c.alt_label)
     p_alt = 1.0 - pl if alt >= 0 else 0.0
     b1, b1_alt = lab == _B1 and pf > 0, alt == _B1 and pf > 0
     prob = (pl * (1.0 - pf) if b1 else pl, pl * pf if b1 else 0.0,
             p_alt * (1.0 - pf) if b1_alt else p_alt, p_alt * pf if b1_alt else 0.0)
-    last = max(j for j in range(4) if prob[j] > 0)
+    last = 3 if prob[3] > 0 else 2 if prob[2] > 0 else 1 if prob[1] > 0 else 0
     k, cum = 0, prob[0]
     while k < last and u >= cum:  # as the cumulative sums of the array path
         k += 1
         cum += prob[k]
-    brk = k in (1, 3)
-    if brk:
-        growth = _RED if bool(c.breakup_is_target) else _YELLOW
+    if k == 1 or k == 3:
+        growth = _RED if c.breakup_is_target else _YELLOW
     else:
         growth = int(c.alt_growth if k >= 2 else c.growth)
-    return Draw(
-        label=np.int8(alt if k >= 2 else lab), breakup=np.bool_(brk), growth=np.int8(growth),
-        probability=np.float64(prob[k]), branch=np.int8(k),
-        products=(o.primary, o.breakup, o.alternative, o.breakup)[k],
+    d = object.__new__(Draw)  # a frozen dataclass, filled as its __init__ would (without its per-field setattr)
+    d.__dict__.update(
+        label=_I8[alt if k >= 2 else lab], breakup=_BOOL[k == 1 or k == 3], growth=_I8[growth],
+        probability=np.float64(prob[k]), branch=_I8[k],
+        products=getattr(o, _BRANCH_FIELD[k]),  # only the drawn branch is read (a single Outcome makes it on first read)
     )
+    return d
