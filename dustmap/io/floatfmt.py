@@ -1,45 +1,24 @@
-"""Exact ``repr`` of whole float64 arrays, vectorized: the text of every element, byte for byte ``repr(float(x))``.
+"""Exact ``repr`` of whole float64 arrays, vectorized, as text: the text of every element, byte for byte ``repr(float(x))``.
 
-Python writes a float as the shortest string that reads back as the same
-float (of several, the one nearest the float), fixed-point when the decimal
-exponent ``e`` (``10**e <= |x| < 10**(e+1)``) is in ``-4 <= e < 16``
-(``0.0001``, ``123.0``), otherwise in scientific notation (``1e-05``,
-``1.5e+16``).  This module finds those digits for a whole array with numpy
-float64 arithmetic only, and hands the few elements it cannot prove right to
-``repr`` itself.
+The digits and decimal exponent of each element come from
+:func:`dustmap.io.floatdigits.shortest` (the shortest round-trip digits, proven
+per element; the few it cannot prove are handed to ``repr`` itself, as are
+subnormals, infinities and NaN; zeros are written directly).  This module
+writes them as Python does:
 
-The method, for a normal float ``x > 0`` (zeros are written directly;
-subnormals, infinities and NaN go to ``repr``):
+* fixed-point when the exponent ``e`` is in ``-4 <= e < 16``: the digits with
+  the point after digit ``e + 1`` (``123.0``: padded with zeros to ``e + 1``
+  digits and one after the point), or ``0.`` and ``-e - 1`` zeros before the
+  digits (``0.00123``);
+* otherwise scientific: the first digit, the point and the others if there are
+  any (``1e-05``, ``1.5e+16``), and the exponent suffix ``e+XX`` (at least two
+  digits).
 
-1. ``e = floor(log10(x))``; next to a power of ten that can be one off, which
-   step 2 notices (``y`` out of range) and corrects.
-2. ``y = x * 10**(16 - e)``, in ``[1e16, 1e17)``, to within ``5e-15``: the
-   power of ten is held as ``2**t * (mh + ml)`` (``mh + ml`` its value to 106
-   bits, from exact integers), ``x * 2**t * mh`` is formed exactly as a sum
-   of two floats (Dekker's product), ``x * 2**t * ml`` added; ``y = M + f``
-   with ``M`` an integer and ``0 <= f < 1``.  Every comparison below keeps a
-   margin ``DELTA = 2**-40``, 200 times that error.
-3. For ``k = 15, 16, 17`` digits: the nearest ``k``-digit mantissa and its
-   distance ``d`` from ``y`` (in units of ``M``).  It reads back as ``x`` when
-   ``d`` is below ``h``, half the gap from ``x`` to its neighbour on that
-   side, scaled like ``y`` (``h = y * 2**-53 / m`` for the significand ``m`` of
-   ``x``; the gap below a power of two is half the gap above).  A ``k`` is
-   *taken* when that is proven with the margin to spare, *passed over* when the
-   opposite is, and the element goes to ``repr`` when neither is.
-
-Why the first ``k`` taken gives ``repr``'s digits.  Half a gap of a normal
-float is at most ``2**-53 * x``, less than half a unit in the 15th digit
-(``5e-15 * 10**e``).  So a string of at most 15 digits that reads back as
-``x`` is within half a 15-digit unit of ``x``: it is the nearest 15-digit
-grid point, padded with zeros.  Hence ``repr`` has at most 15 digits exactly
-when the rounded 15-digit mantissa reads back, and then it is that mantissa,
-trailing zeros stripped.  Otherwise ``repr`` has 16 or 17 digits and is, of
-the strings of that length that read back, the nearest to ``x``: the rounded
-mantissa, if it reads back and is not a near-tie (those go to ``repr``).
-If the rounded 16-digit mantissa does not read back, no 16-digit string does
-(the neighbour on the other side is farther and its gap no larger), except
-next to a power of two, where the element goes to ``repr``.  Seventeen digits
-always read back.
+The 17 digits are made into three 8-byte words by 4-digit groups from a table
+(:func:`_digits`); the point is placed and the text cut to its length by byte
+masks looked up by ``(point, length)`` (:func:`_body`), the zeros of
+``0.00123`` by a shift (:func:`_zeros_before`); the sign and the suffix are
+cells of their own.
 
 The text comes as *cells* (see :mod:`dustmap.io.textrows`): words of 8
 characters, NUL after each row's text.
@@ -47,45 +26,26 @@ characters, NUL after each row's text.
 
 from __future__ import annotations
 
+
+from __future__ import annotations
+
 import functools
-from fractions import Fraction
 
 import numpy as np
 
+from .floatdigits import DELTA, E_HI as _E_HI, E_LO as _E_LO, shortest
+
 __all__ = ["exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "used_bytes", "shortest", "DELTA"]
 
-#: The margin of every comparison in units of the 17th digit (the arithmetic is good to 5e-15).
-DELTA = 2.0**-40
-_MANT = np.uint64((1 << 52) - 1)
-_ONE = np.uint64(1023 << 52)  # the exponent bits of 1.0
-_SPLIT = 134217729.0  # 2**27 + 1 (Veltkamp's split)
-_E_LO, _E_HI = -330, 310  # decimal exponents covered by the tables
 _DOT, _ZERO = ord("."), ord("0")
-
-
-def _pow10_parts(s: int) -> tuple[int, float, float, float]:
-    """``10**s == 2**t * (mh + ml)`` to 106 bits, ``1 <= mh < 2``, and ``mh`` split in halves: ``(t, mh_hi, mh_lo, ml)``."""
-    v = Fraction(10) ** s
-    t = v.numerator.bit_length() - v.denominator.bit_length()
-    if v < Fraction(2) ** t:
-        t -= 1
-    m = v / Fraction(2) ** t
-    mh = float(m)  # correctly rounded
-    ml = float(m - Fraction(mh))
-    c = _SPLIT * mh
-    hi = c - (c - mh)
-    return t, hi, mh - hi, ml
 
 
 @functools.lru_cache(maxsize=None)
 def _tables():
-    """The constant tables: powers of ten by ``s = 16 - e``, 4-digit groups, their trailing zeros."""
-    parts = np.array([_pow10_parts(s) for s in range(16 - _E_HI, 16 - _E_LO + 1)])
-    t, hi, lo, ml = (np.ascontiguousarray(parts[:, j]) for j in range(4))
-    pow10 = (t.astype(np.int32), hi, lo, hi + lo, ml)  # 10**s = 2**t * (hi + lo + ml)
+    """The 4-digit groups as words (character ``j`` in byte ``j``) and their trailing zeros."""
     groups = np.array([f"{v:04d}" for v in range(10_000)], dtype="S4").view("<u4").astype(np.uint64)
     tz = np.array([4 - len(f"{v:04d}".rstrip("0")) for v in range(10_000)], dtype=np.int64)
-    return pow10, groups, tz
+    return groups, tz
 
 
 @functools.lru_cache(maxsize=None)
@@ -109,138 +69,6 @@ def _layout_tables():
 def _words(texts: list[str]) -> np.ndarray:
     """Strings of up to 8 ASCII characters as little-endian uint64 words (character ``j`` in byte ``j``)."""
     return np.array(texts, dtype="S8").view("<u8")
-
-
-def _scaled(a: np.ndarray, e: np.ndarray):
-    """``y = a * 10**(16 - e)`` as an integer part ``M`` (int64) and a fraction ``0 <= f < 1``."""
-    t, m_hi, m_lo, mh, ml = _tables()[0]
-    i = _E_HI - e  # the row of s = 16 - e
-    a2 = np.ldexp(a, t[i])  # exact: about 1e16
-    hi, lo = m_hi[i], m_lo[i]
-    p = mh[i]
-    p *= a2
-    a_hi = a2 * _SPLIT
-    a_lo = a_hi - a2
-    a_hi -= a_lo  # the high half of a2 (Veltkamp)
-    np.subtract(a2, a_hi, out=a_lo)
-    r = a_hi * hi  # Dekker: ((a_hi*m_hi - p) + a_hi*m_lo + a_lo*m_hi) + a_lo*m_lo, exactly a2*mh - p
-    r -= p
-    a_hi *= lo
-    r += a_hi
-    hi *= a_lo
-    r += hi
-    a_lo *= lo
-    r += a_lo
-    a2 *= ml[i]
-    r += a2
-    fl = np.floor(r)
-    r -= fl
-    M = p.astype(np.int64)
-    M += fl.astype(np.int64)
-    return M, r
-
-
-def _outside(M: np.ndarray) -> np.ndarray:
-    """Where ``M`` is not in ``[1e16, 1e17)``."""
-    return (M - 10**16).view(np.uint64) >= np.uint64(9 * 10**16)
-
-
-def _exponent_and_scaled(a: np.ndarray):
-    """The decimal exponent ``e`` of positive normal floats and the scaled ``M + f`` (:func:`_scaled`).
-
-    ``floor(log10(a))`` can be one off next to a power of ten; then ``M`` leaves
-    ``[1e16, 1e17)`` and those few elements are scaled again with ``e`` corrected.
-    Returns ``e, M, f, bad`` (``bad``: None, or where even that failed).
-    """
-    e = np.floor(np.log10(a)).astype(np.int64)
-    M, f = _scaled(a, e)
-    off = _outside(M)
-    if not off.any():
-        return e, M, f, None
-    i = np.flatnonzero(off)
-    e[i] += np.where(M[i] >= 10**17, 1, -1)
-    M[i], f[i] = _scaled(a[i], e[i])
-    return e, M, f, _outside(M)
-
-
-def _grid(M, f, D: int):
-    """For the multiples of ``D`` near ``y = M + f``: the distance ``d`` to the nearest, that multiple, and whether it is below ``y``."""
-    c = M // D
-    c *= D
-    R = M - c
-    R = R + f  # in [0, D)
-    below = R < 0.5 * D
-    c = np.where(below, c, c + D)
-    R -= 0.5 * D
-    np.abs(R, out=R)
-    np.subtract(0.5 * D, R, out=R)
-    return R, c, below
-
-
-def _limits(h: np.ndarray, pow2, below):
-    """Half the gap on the candidate's side, minus and plus the margin (the gap below a power of two is half)."""
-    if pow2 is not None:
-        h = np.where(pow2 & below, 0.5 * h, h)
-    return h - DELTA, h + DELTA
-
-
-def shortest(a: np.ndarray):
-    """Shortest round-trip digits of positive normal float64 values.
-
-    Parameters
-    ----------
-    a : ndarray of float64
-        Positive, normal (not subnormal), finite values.
-
-    Returns
-    -------
-    G : ndarray of int64
-        The digits as a 17-digit integer, zero-padded (``10**16 <= G < 10**17``).
-    e : ndarray of int64
-        The decimal exponent of the first digit.
-    ok : ndarray of bool
-        Where the digits are proven to be ``repr``'s (elsewhere, ask ``repr``).
-    """
-    e, M, f, bad = _exponent_and_scaled(a)
-    mant = a.view(np.uint64) & _MANT
-    h = M.astype(np.float64)
-    h *= 2.0**-53
-    h /= (mant | _ONE).view(np.float64)  # half the gap above, in units of M
-    pow2 = mant == 0  # a power of two: the gap below is half the gap above
-    pow2 = pow2 if pow2.any() else None
-    if pow2 is None:
-        h_ok = h - DELTA
-        h_no = h + DELTA
-    d15, G, below = _grid(M, f, 100)
-    if pow2 is not None:
-        h_ok, h_no = _limits(h, pow2, below)
-    ok = d15 < h_ok
-    more = d15 > h_no
-    d16, G16, below = _grid(M, f, 10)
-    if pow2 is not None:
-        h_ok, h_no = _limits(h, pow2, below)
-    take16 = (d16 < h_ok) & (d16 < 5.0 - DELTA)  # and not a near-tie
-    take16 &= more
-    t = f - 0.5
-    np.abs(t, out=t)
-    if pow2 is not None:
-        h_ok = _limits(h, pow2, f < 0.5)[0]
-    take17 = (0.5 - t < h_ok) & (t > DELTA) & (d16 > h_no)
-    take17 &= more
-    if pow2 is not None:
-        take17 &= ~pow2  # next to a power of two another 16-digit string may read back
-    ok |= take16
-    ok |= take17
-    G17 = np.floor(f + 0.5).astype(np.int64)
-    G17 += M
-    G = np.where(take16, G16, np.where(take17, G17, G))
-    if bad is not None:
-        ok &= ~bad
-    if M.max() >= 10**17 - 100:  # rounded up to the next power of ten
-        top = G == 10**17
-        G[top] = 10**16
-        e += top
-    return G, e, ok
 
 
 @functools.lru_cache(maxsize=None)
@@ -268,7 +96,7 @@ def _split(x: np.ndarray, unit: int):
 def _digits(G: np.ndarray):
     """The 17 digits of ``G`` as three little-endian words (digit ``j`` in byte ``j``, bytes 17..23 '0'),
     and the number of significant digits."""
-    _, groups, tz = _tables()
+    groups, tz = _tables()
     top, rest = _split(G, 10**16)
     hi, lo = _split(rest, 10**8)
     a, b = _split(hi, 10**4)

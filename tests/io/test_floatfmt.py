@@ -7,8 +7,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from dustmap.io import floatfmt
-from dustmap.io.floatfmt import exact_available, float_cells, int_cells, shortest
+from dustmap.io import floatdigits
+from dustmap.io.floatdigits import shortest
+from dustmap.io.floatfmt import exact_available, float_cells, int_cells
 from dustmap.io.textrows import code_cell, join_rows
 
 
@@ -109,7 +110,7 @@ def test_digits_are_proven_where_claimed():
 
 def test_the_power_of_ten_table_is_correct_to_106_bits():
     for s in (-292, -100, -23, -1, 0, 1, 22, 23, 100, 200, 324):
-        t, hi, lo, ml = floatfmt._pow10_parts(s)
+        t, hi, lo, ml = floatdigits._pow10_parts(s)
         err = Fraction(10) ** s / Fraction(2) ** t - (Fraction(hi) + Fraction(lo) + Fraction(ml))
         assert abs(err) <= Fraction(2) ** -105
         assert 1 <= hi + lo < 2
