@@ -136,18 +136,27 @@ def _exponent_and_scaled(a: np.ndarray):
     return e, M, f, _outside(M)
 
 
-def _grid(M, f, D: int):
-    """For the multiples of ``D`` near ``y = M + f``: the distance ``d`` to the nearest, that multiple, and whether it is below ``y``."""
-    c = M // D
-    c *= D
-    R = M - c
-    R = R + f  # in [0, D)
-    below = R < 0.5 * D
-    c = np.where(below, c, c + D)
-    R -= 0.5 * D
-    np.abs(R, out=R)
-    np.subtract(0.5 * D, R, out=R)
-    return R, c, below
+def _grid(c: np.ndarray, R: np.ndarray, f: np.ndarray, D: int):
+    """For the multiples of ``D`` near ``y = M + f`` (``M = c + R``, ``c`` the multiple of ``D`` at or
+    below ``M``, ``0 <= R < D``): the distance ``d`` to the nearest, that multiple, and whether it is
+    below ``y``.  ``c`` is updated in place; no ``np.where`` (its branch per element mispredicts on
+    random data)."""
+    d = R + f  # y - c, in [0, D)
+    below = d < 0.5 * D
+    up = np.multiply(~below, D, dtype=np.int64)
+    c += up
+    d -= 0.5 * D
+    np.abs(d, out=d)
+    np.subtract(0.5 * D, d, out=d)
+    return d, c, below
+
+
+def _select(G: np.ndarray, other: np.ndarray, take: np.ndarray) -> np.ndarray:
+    """``np.where(take, other, G)`` by arithmetic (``other`` is overwritten)."""
+    other -= G
+    other *= take
+    other += G
+    return other
 
 
 def _limits(h: np.ndarray, pow2, below):
@@ -184,12 +193,18 @@ def shortest(a: np.ndarray):
     if pow2 is None:
         h_ok = h - DELTA
         h_no = h + DELTA
-    d15, G, below = _grid(M, f, 100)
+    q10 = M // 10
+    c16 = q10 * 10
+    r10 = M - c16
+    c15 = q10 // 10
+    c15 *= 100
+    r100 = M - c15
+    d15, G, below = _grid(c15, r100, f, 100)
     if pow2 is not None:
         h_ok, h_no = _limits(h, pow2, below)
     ok = d15 < h_ok
     more = d15 > h_no
-    d16, G16, below = _grid(M, f, 10)
+    d16, G16, below = _grid(c16, r10, f, 10)
     if pow2 is not None:
         h_ok, h_no = _limits(h, pow2, below)
     take16 = (d16 < h_ok) & (d16 < 5.0 - DELTA)  # and not a near-tie
@@ -206,7 +221,7 @@ def shortest(a: np.ndarray):
     ok |= take17
     G17 = np.floor(f + 0.5).astype(np.int64)
     G17 += M
-    G = np.where(take16, G16, np.where(take17, G17, G))
+    G = _select(_select(G, G17, take17), G16, take16)
     if bad is not None:
         ok &= ~bad
     if M.max() >= 10**17 - 100:  # rounded up to the next power of ten

@@ -159,7 +159,18 @@ def _body(w: tuple, k: np.ndarray) -> list:
 
 
 def _zeros_before(w: tuple, z: np.ndarray) -> tuple:
-    """The digit words with ``z`` (0 to 4) zeros put before the digits (a shift by ``z`` bytes)."""
+    """The digit words with ``z`` (0 to 4) zeros put before the digits (a shift by ``z`` bytes); the
+    words are changed in place where few elements have zeros (``0.00123`` among others)."""
+    i = np.flatnonzero(z)
+    if 4 * i.size > z.size:
+        return _shifted(w, z)
+    w0, w1, w2 = w
+    w0[i], w1[i], w2[i] = _shifted((w0[i], w1[i], w2[i]), z[i])
+    return w
+
+
+def _shifted(w: tuple, z: np.ndarray) -> tuple:
+    """The words ``w`` shifted by ``z`` bytes, with ``z`` zeros in front."""
     s = z.astype(np.uint64)
     s <<= np.uint64(3)  # bits
     back = np.uint64(64) - s  # shifting by 64 gives 0
@@ -258,7 +269,7 @@ def _cells(G: np.ndarray, e: np.ndarray, neg: np.ndarray, sep: bytes) -> list:
         w = _zeros_before(w, z)
     cells = [(_body(w, body_key[key]), int(length[key].max()))]
     if neg.any():
-        cells.insert(0, ([np.where(neg, np.uint64(ord("-")), np.uint64(0))], 1))
+        cells.insert(0, ([np.multiply(neg, np.uint64(ord("-")), dtype=np.uint64)], 1))
     row = suffix_row[key]
     if row.max() >= 0:
         cells.append(([_suffixes(sep)[row]], (5 if e.min() <= -100 or e.max() >= 100 else 4) + len(sep)))
