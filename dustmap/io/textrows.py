@@ -146,6 +146,11 @@ def join_rows(cells: list, n: int) -> bytearray:
     bytearray
         The bytes of the rows (the cells laid side by side, each ``width`` bytes wide, in a buffer
         reused from pass to pass, then its NUL bytes deleted by ``bytearray.translate``).
+
+    Every word is written whole (8 bytes, NUL after the text), left to right, so that a cell's NUL
+    tail is overwritten by the next cell; the last word of a row only as wide as it needs (1, 2, 4
+    or 8 bytes).  The row stride is where the writes end, so every byte of the buffer is written in
+    every pass (nothing stale is left from the previous one) with no slack to clear.
     """
     if n == 0:
         return bytearray()
@@ -156,18 +161,26 @@ def join_rows(cells: list, n: int) -> bytearray:
         elif not isinstance(c, bytes) or c:
             merged.append(c)
     merged = [_constant(c) if isinstance(c, bytes) else c[:2] for c in merged]
-    stride = sum(width for _, width in merged) + 8  # 8 NUL bytes of slack at the end of each row
-    buf = _scratch(n * stride)
-    big = np.frombuffer(buf, dtype=np.uint8).reshape(n, stride)
-    np.ndarray((n,), dtype="<u8", buffer=big, offset=stride - 8, strides=(stride,))[...] = 0
+    writes = []  # (words, byte offset in the row, bytes written)
     pos = 0
-    for words, width in merged:  # left to right: each word's NUL tail is overwritten by the next cell
-        for j in range(-(-width // 8)):
-            view = np.ndarray((n,), dtype="<u8", buffer=big, offset=pos + 8 * j, strides=(stride,))
-            view[...] = words[j]
+    for words, width in merged:
+        writes += [(words[j], pos + 8 * j, 8) for j in range(-(-width // 8))]
         pos += width
-    del big
+    if not writes:
+        return bytearray()
+    last, at, _ = writes[-1]
+    writes[-1] = (last, at, _narrow(pos - at))
+    stride = max(pos, max(at + size for _, at, size in writes))
+    buf = _scratch(n * stride)
+    for word, at, size in writes:
+        view = np.ndarray((n,), dtype=f"<u{size}", buffer=buf, offset=at, strides=(stride,))
+        view[...] = word if size == 8 else np.asarray(word).astype(f"<u{size}")  # the first bytes (little-endian)
     return buf.translate(None, b"\0")
+
+
+def _narrow(used: int) -> int:
+    """The width of an unsigned integer holding ``used`` (1 to 8) bytes."""
+    return 1 if used <= 1 else 2 if used <= 2 else 4 if used <= 4 else 8
 
 
 def csv_text(columns: list) -> list:

@@ -1,0 +1,85 @@
+"""The row layout of dustmap.io.textrows.join_rows (no slack: the last word written narrow, the stride where the
+writes end) and the float text at its edges, byte for byte against the per-value definition."""
+
+import numpy as np
+import pytest
+
+from dustmap.io import textrows
+from dustmap.io.columns import Column
+from dustmap.io.floatfmt import float_cells, int_cells, text_cell
+from dustmap.io.textrows import code_cell, csv_text, join_rows
+
+EDGE = [-1.2345678901234567e-100, 1.2345678901234567e-100, -0.00012345678901234567, 5e-324, -5e-324,
+        2.225073858507201e-308, 0.0, -0.0, 1.0, -1.0, 1e16, 9999999999999998.0, 0.1, 1e-05, 0.0001, 123.0,
+        1.7976931348623157e308, -np.inf, np.nan]
+
+
+def rows_of(*columns) -> bytes:
+    return "".join("".join(r) for r in zip(*columns)).encode()
+
+
+@pytest.mark.parametrize("width", range(1, 18))
+def test_a_last_cell_of_any_width_ends_each_row_exactly(width):
+    # the last word is written 1, 2, 4 or 8 bytes wide; the rows must neither overlap nor keep stale bytes
+    rng = np.random.default_rng(width)
+    n = 300
+    lengths = rng.integers(0, width + 1, n)
+    lengths[0] = width
+    texts = [bytes(rng.integers(ord("a"), ord("z") + 1, k).astype(np.uint8)) for k in lengths]
+    cell = text_cell(texts)
+    first = code_cell(np.arange(n) % 3, ("x", "yy", "zzzzzzzzzz"), b",")
+    got = join_rows([first, cell], n)
+    assert bytes(got) == b"".join(b"%s," % (b"x", b"yy", b"zzzzzzzzzz")[i % 3] + t for i, t in enumerate(texts))
+    # again into the same (reused) buffer with shorter texts: nothing of the first pass is left
+    again = join_rows([first, text_cell([t[:1] for t in texts])], n)
+    assert bytes(again) == b"".join(b"%s," % (b"x", b"yy", b"zzzzzzzzzz")[i % 3] + t[:1] for i, t in enumerate(texts))
+
+
+@pytest.mark.parametrize("tail", [b"", b"\n", b";\n", b"abc\n", b"0123456\n", b"01234567\n", b"0123456789abcdef\n"])
+def test_a_wide_cell_then_a_short_constant(tail):
+    # a cell's whole words reach past the constants after it: the row stride covers them
+    x = np.array(EDGE * 7)
+    got = bytes(join_rows(float_cells(x) + [tail], x.size))
+    assert got == b"".join(repr(v).encode() + tail for v in x.tolist())
+
+
+def test_edge_values_with_every_separator():
+    x = np.array(EDGE * 11)
+    for sep in (b",", b"\n", b";\n"):
+        got = bytes(join_rows(float_cells(x, sep=sep), x.size))
+        assert got == b"".join(repr(v).encode() + sep for v in x.tolist())
+    assert len(repr(-1.2345678901234567e-100)) == 24  # the longest text
+
+
+def test_leading_zeros_for_few_and_for_many():
+    # 0.00123-like values among many others (shifted where needed) and as most of the column (shifted whole)
+    rng = np.random.default_rng(4)
+    big = rng.random(4000) * 10.0 ** rng.integers(5, 12, 4000)
+    small = rng.random(4000) * 10.0 ** rng.integers(-4, 0, 4000)
+    for x in (np.concatenate([big, small[:40]]), np.concatenate([small, big[:40]]), small):
+        x = rng.permutation(x)
+        assert bytes(join_rows(float_cells(x, few=False) + [b"\n"], x.size)) == b"".join(
+            repr(v).encode() + b"\n" for v in x.tolist())
+
+
+def test_ints_and_one_row():
+    a = np.array([-(10**15), 7, 0, -1])
+    assert bytes(join_rows(int_cells(a) + [b"\n"], a.size)) == b"".join(b"%d\n" % v for v in a.tolist())
+    assert bytes(join_rows(float_cells(np.array([-0.0]), sep=b"\n"), 1)) == b"-0.0\n"
+    assert join_rows([b"only a constant\n"], 0) == bytearray()
+    assert bytes(join_rows([b"only a constant\n"], 2)) == b"only a constant\n" * 2
+
+
+@pytest.mark.parametrize("n", [0, 1, 63, 64, 99, 100, 101, 250])
+def test_csv_text_at_pass_boundaries(n, monkeypatch):
+    monkeypatch.setattr(textrows, "ROWS_PER_PASS", 100)
+    rng = np.random.default_rng(n)
+    x = rng.choice(np.array(EDGE), n) * np.where(rng.random(n) < 0.5, rng.random(n), 1.0)
+    few = rng.choice([0.0, 1.0, 0.5], n)
+    flag = rng.random(n) < 0.5
+    code = rng.integers(-1, 2, n).astype(np.int8)
+    legend = ("pC", "S4", "")
+    cols = [Column("x", x), Column("few", few), Column("code", code, legend), Column("flag", flag)]
+    want = rows_of([repr(v) + "," for v in x.tolist()], [repr(v) + "," for v in few.tolist()],
+                   [legend[c] + "," for c in code.tolist()], [("true" if b else "false") + "\n" for b in flag.tolist()])
+    assert b"".join(bytes(p) for p in csv_text(cols)) == want
