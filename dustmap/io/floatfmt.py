@@ -35,7 +35,7 @@ import numpy as np
 
 from .floatdigits import DELTA, E_HI as _E_HI, E_LO as _E_LO, shortest
 
-__all__ = ["exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "used_bytes", "shortest", "DELTA"]
+__all__ = ["ELEMENTS_PER_CALL", "exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "used_bytes", "shortest", "DELTA"]
 
 _DOT, _ZERO = ord("."), ord("0")
 
@@ -282,11 +282,17 @@ def _suffixes(sep: bytes) -> np.ndarray:
     return _words([f"e{v:+03d}".encode() + sep for v in range(_E_LO, _E_HI + 1)] + [sep])
 
 
-def float_cells_many(columns: list, sep: bytes = b"") -> list:
-    """:func:`float_cells` of several columns of equal length, formatted in one call.
+#: Elements formatted by one :func:`float_cells` call at most in :func:`float_cells_many`: its
+#: temporaries (some 15 arrays of 8 bytes an element) then stay in a core's L2 cache; 5 columns of
+#: 8192 rows at once ran some 10 % slower than one column at a time.
+ELEMENTS_PER_CALL = 8192
 
-    The fixed cost of a call (about 0.1 ms of numpy dispatch) is shared; the columns are not
-    looked at for few distinct values.
+
+def float_cells_many(columns: list, sep: bytes = b"") -> list:
+    """:func:`float_cells` of several columns of equal length, formatted together while they are short.
+
+    The fixed cost of a call (about 0.1 ms of numpy dispatch) is shared by columns of together at
+    most :data:`ELEMENTS_PER_CALL` elements; the columns are not looked at for few distinct values.
 
     Parameters
     ----------
@@ -303,6 +309,9 @@ def float_cells_many(columns: list, sep: bytes = b"") -> list:
     if len(columns) < 2:
         return [float_cells(x, few=False, sep=sep) for x in columns]
     m = len(columns[0])
+    per = max(1, ELEMENTS_PER_CALL // max(m, 1))
+    if per < len(columns):
+        return [cells for i in range(0, len(columns), per) for cells in float_cells_many(columns[i : i + per], sep)]
     cells = float_cells(np.concatenate(columns), few=False, sep=sep)
     out = []
     for k in range(len(columns)):

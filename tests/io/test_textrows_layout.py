@@ -83,3 +83,17 @@ def test_csv_text_at_pass_boundaries(n, monkeypatch):
     want = rows_of([repr(v) + "," for v in x.tolist()], [repr(v) + "," for v in few.tolist()],
                    [legend[c] + "," for c in code.tolist()], [("true" if b else "false") + "\n" for b in flag.tolist()])
     assert b"".join(bytes(p) for p in csv_text(cols)) == want
+
+
+@pytest.mark.parametrize("per_call", [1, 100, 250, 10_000])
+def test_float_cells_many_in_groups_equals_one_column_at_a_time(per_call, monkeypatch):
+    from dustmap.io import floatfmt
+
+    monkeypatch.setattr(floatfmt, "ELEMENTS_PER_CALL", per_call)
+    rng = np.random.default_rng(per_call)
+    columns = [rng.standard_normal(120) * 10.0 ** rng.integers(-300, 300, 120) for _ in range(5)]
+    columns[2][:] = 0.5  # a column of one value, narrower than the others
+    many = floatfmt.float_cells_many(columns, b",")
+    assert len(many) == 5
+    for x, cells in zip(columns, many):
+        assert bytes(join_rows(cells, x.size)) == b"".join(repr(v).encode() + b"," for v in x.tolist())
