@@ -83,32 +83,50 @@ class Column:
 
 
 def _ordered(c):
-    """Label/alt codes, probabilities and growth with the more probable outcome first (as the JSON records)."""
-    lab, alt = np.ravel(c.label), np.ravel(c.alt_label)
-    g, ag = np.ravel(c.growth), np.ravel(c.alt_growth)
+    """Label/alt codes, probabilities and growth with the more probable outcome first (as the JSON records).
+
+    Swapped rows and rows with an alternative are few: they are changed by index, not with ``np.where``
+    over the chunk (whose branch per element is slow on mixed masks).
+    """
+    lab, alt = np.ravel(c.label).astype(np.int8), np.ravel(c.alt_label).astype(np.int8)  # copies
+    g, ag = np.ravel(c.growth).astype(np.int8), np.ravel(c.alt_growth).astype(np.int8)
     p = np.ravel(c.p_label).astype(float)
     swap = (alt >= 0) & (1.0 - p > p)
-    lab, alt = np.where(swap, alt, lab), np.where(swap, lab, alt)
-    g, ag = np.where(swap, ag, g), np.where(swap, g, ag)
-    p = np.where(swap, 1.0 - p, p)
+    i = np.flatnonzero(swap)
+    if i.size:
+        lab[i], alt[i] = alt[i], lab[i]
+        g[i], ag[i] = ag[i], g[i]
+        p[i] = 1.0 - p[i]
     has_alt = (alt >= 0) & (p < 1.0)
-    alt = np.where(has_alt, alt, -1).astype(np.int8)
-    ag = np.where(has_alt, ag, -1).astype(np.int8)
-    return swap, lab.astype(np.int8), alt, p, has_alt, g.astype(np.int8), ag
+    none = np.negative((~has_alt).view(np.int8))  # -1 where there is no alternative, else 0
+    alt |= none  # code -1 (none)
+    ag |= none
+    return swap, lab, alt, p, has_alt, g, ag
+
+
+def _where(mask: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``np.where(mask, values, 0.0)`` (float64) for a mask of few rows."""
+    out = np.zeros(mask.shape)
+    i = np.flatnonzero(mask)
+    out[i] = values[i]
+    return out
 
 
 def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
     """The columns of ``dustmap classify --input`` for a classified chunk (``echo``: with the input columns)."""
     _, lab, alt, p, has_alt, g, ag = _ordered(c)
     b1 = LABEL_CODES["B1"]
-    p_b1 = np.where(lab == b1, p, 0.0) + np.where(has_alt & (alt == b1), 1.0 - p, 0.0)
+    q = 1.0 - p
+    alt_p = _where(has_alt, q)
+    p_b1 = _where(lab == b1, p)
+    p_b1 += _where(has_alt & (alt == b1), q)
     cols = [Column(k, a) for k, a in zip(INPUT_COLUMNS, chunk.arrays)] if echo else []
     cols += [
         Column("type", np.ravel(c.ctype).astype(np.int8), LEGENDS["type"]),
         Column("label", lab, LEGENDS["label"]),
         Column("probability", p),
         Column("alt_label", alt, LEGENDS["alt_label"]),
-        Column("alt_probability", np.where(has_alt, 1.0 - p, 0.0)),
+        Column("alt_probability", alt_p),
         Column("growth", g, LEGENDS["growth"]),
         Column("alt_growth", ag, LEGENDS["alt_growth"]),
         Column("p_breakup", p_b1 * c.p_frag),
