@@ -122,7 +122,7 @@ def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
     p_b1 += _where(has_alt & (alt == b1), q)
     cols = [Column(k, a) for k, a in zip(INPUT_COLUMNS, chunk.arrays)] if echo else []
     cols += [
-        Column("type", np.ravel(c.ctype).astype(np.int8), LEGENDS["type"]),
+        Column("type", np.ravel(c.ctype).astype(np.int8, copy=False), LEGENDS["type"]),
         Column("label", lab, LEGENDS["label"]),
         Column("probability", p),
         Column("alt_label", alt, LEGENDS["alt_label"]),
@@ -130,7 +130,7 @@ def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
         Column("growth", g, LEGENDS["growth"]),
         Column("alt_growth", ag, LEGENDS["alt_growth"]),
         Column("p_breakup", p_b1 * c.p_frag),
-        Column("first_is_projectile", np.ravel(c.first_is_projectile).astype(bool)),
+        Column("first_is_projectile", np.ravel(c.first_is_projectile).astype(bool, copy=False)),
         Column("in_model_domain", np.ravel(in_model_domain(c.mp, c.mt, c.v))),
     ]
     return cols

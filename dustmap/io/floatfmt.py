@@ -358,9 +358,18 @@ def repeated_values(x: np.ndarray, sep: bytes = b""):
     if len(head) > 8:
         return None
     u = np.array(sorted(head), dtype=np.int64)
-    idx = np.searchsorted(u, bits)
-    np.minimum(idx, u.size - 1, out=idx)
-    miss = np.flatnonzero(u[idx] != bits)
+    if u.size <= 4:  # a comparison per value is quicker than a binary search
+        idx = np.zeros(bits.size, dtype=np.intp)
+        hit = bits == u[0]
+        for j in range(1, u.size):
+            eq = bits == u[j]
+            idx += eq * j
+            hit |= eq
+        miss = np.flatnonzero(~hit)
+    else:
+        idx = np.searchsorted(u, bits)
+        np.minimum(idx, u.size - 1, out=idx)
+        miss = np.flatnonzero(u[idx] != bits)
     if miss.size > x.size // 16:
         return None
     values = np.concatenate([u.view(np.float64), x[miss]])

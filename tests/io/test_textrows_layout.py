@@ -97,3 +97,17 @@ def test_float_cells_many_in_groups_equals_one_column_at_a_time(per_call, monkey
     assert len(many) == 5
     for x, cells in zip(columns, many):
         assert bytes(join_rows(cells, x.size)) == b"".join(repr(v).encode() + b"," for v in x.tolist())
+
+
+@pytest.mark.parametrize("values", [[1.0], [0.0, -0.0], [1.0, 0.5, 0.0], [0.0, 1.0, np.nan, -0.0], [0.1, 0.2, 0.3, 0.4, 0.5, -0.0]])
+def test_few_values_and_rare_others(values):
+    from dustmap.io.floatfmt import repeated_values
+
+    rng = np.random.default_rng(len(values))
+    x = rng.choice(np.array(values), 3000)
+    x[:64] = np.resize(np.array(values), 64)  # every value among the first 64 rows
+    others = rng.random(3000) < 0.02
+    x[others] = rng.standard_normal(int(others.sum())) * 1e-7
+    code, texts = repeated_values(x, b",")
+    assert [texts[k] for k in code.tolist()] == [repr(v).encode() + b"," for v in x.tolist()]
+    assert bytes(join_rows(float_cells(x, sep=b"\n"), x.size)) == b"".join(repr(v).encode() + b"\n" for v in x.tolist())
