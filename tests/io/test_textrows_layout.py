@@ -107,6 +107,7 @@ def test_few_values_and_rare_others(values):
     x = rng.choice(np.array(values), 3000)
     x[:64] = np.resize(np.array(values), 64)  # every value among the first 64 rows
     others = rng.random(3000) < 0.02
+    others[:64] = False
     x[others] = rng.standard_normal(int(others.sum())) * 1e-7
     code, texts = repeated_values(x, b",")
     assert [texts[k] for k in code.tolist()] == [repr(v).encode() + b"," for v in x.tolist()]
