@@ -25,7 +25,7 @@ import numpy as np
 
 from .floatfmt import float_cells, float_cells_many, repeated_values, text_cell
 
-__all__ = ["ROWS_PER_PASS", "MARK", "code_cell", "column_cells", "csv_text", "join_rows", "splice", "table_cell", "write_bytes"]
+__all__ = ["ROWS_PER_PASS", "MARK", "CUT_COST", "code_cell", "column_cells", "csv_passes", "csv_text", "join_rows", "splice", "splice_reused", "table_cell", "write_bytes"]
 
 #: Rows formatted together (a few MB of temporaries).
 ROWS_PER_PASS = 8192
@@ -183,38 +183,128 @@ def _narrow(used: int) -> int:
     return 1 if used <= 1 else 2 if used <= 2 else 4 if used <= 4 else 8
 
 
+#: What a cut cell costs, in bytes of cell width a row: its tail spliced back into the joined rows
+#: (some 0.5 us) against the padding bytes that ``bytearray.translate`` reads (~0.85 ns each).
+CUT_COST = 600
+
+
 def csv_text(columns: list) -> list:
-    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows.
+    """All the CSV rows of ``columns``, in pieces of :data:`ROWS_PER_PASS` rows (``bytes``-like, each its own)."""
+    return list(csv_passes(columns))
+
+
+def csv_passes(columns: list, reuse: bool = False):
+    """The CSV rows of ``columns``, a piece of :data:`ROWS_PER_PASS` rows at a time.
 
     A float column of few distinct values is looked at once, its distinct values formatted once for
-    all pieces; the other float columns of a piece are formatted together (:func:`float_cells_many`).
+    all pieces, and its cell cut to the width most rows need where that saves more than the cut rows
+    cost (:data:`CUT_COST`; the rest of their text spliced back in, :func:`splice_reused`); the other
+    float columns of a piece are formatted together (:func:`float_cells_many`).
+
+    With ``reuse``, a piece with spliced rows is a view of a buffer that the next piece reuses: write
+    it before asking for the next.
     """
     n = len(columns[0].values) if columns else 0
     seps = [b","] * (len(columns) - 1) + [b"\n"]
     parts = [_column_source(col.values, col.legend, sep) for col, sep in zip(columns, seps)]
-    pieces = []
     for lo in range(0, n, ROWS_PER_PASS):
         hi = min(lo + ROWS_PER_PASS, n)
         cells = {}
         for sep in set(seps):  # the float columns with this separator, together
             ks = [k for k, p in enumerate(parts) if p is None and seps[k] == sep]
             cells.update(zip(ks, float_cells_many([columns[k].values[lo:hi] for k in ks], sep)))
-        row = [c for k, p in enumerate(parts) for c in (cells[k] if p is None else p(lo, hi))]
-        pieces.append(join_rows(row, hi - lo))
-    return pieces
+        row, cut = [], []
+        for k, p in enumerate(parts):
+            if p is None:
+                row += cells[k]
+                continue
+            got, rows, tails = p(lo, hi)
+            row += got
+            if rows is not None:
+                cut.append((rows, k, tails))
+        data = join_rows(row, hi - lo)
+        if cut:
+            data = splice_reused(data, _tails_in_order(cut))
+            if not reuse:
+                data = bytes(data)
+        yield data
+
+
+def _tails_in_order(cut: list) -> list:
+    """The tails of the cut cells of a piece, ``(rows, column, tails)`` each, in the order of their
+    marks in the joined rows: by row, then by column."""
+    if len(cut) == 1:
+        return cut[0][2]
+    rows = np.concatenate([r for r, _, _ in cut])
+    cols = np.concatenate([np.full(r.size, k) for r, k, _ in cut])
+    tails = [t for _, _, ts in cut for t in ts]
+    return [tails[i] for i in np.lexsort((cols, rows)).tolist()]
 
 
 def _column_source(values: np.ndarray, legend, sep: bytes):
-    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`);
-    None for a float column to be formatted with the others."""
+    """A function of ``(lo, hi)`` giving the cells of rows ``lo:hi`` of a column (see :func:`column_cells`)
+    and its cut rows among them and their tails (or None, None); None for a float column to be
+    formatted with the others."""
     if legend is None and values.dtype.kind == "f":
         few = repeated_values(values, sep) if values.size >= 64 else None
         if few is None:
             return None
         code, texts = few
-        words, width = text_cell(texts)
-        return lambda lo, hi: [([w[code[lo:hi]] for w in words], width)]
-    return lambda lo, hi: column_cells(values[lo:hi], legend, sep)
+        width = _cut_width(code, np.array([len(t) for t in texts]))
+        cell = table_cell(code, texts, cut=width is not None, width=width)
+        words, width = cell[:2]
+        if len(cell) == 2:
+            return lambda lo, hi: ([([w[lo:hi] for w in words], width)], None, None)
+        rows, tails = cell[2]
+
+        def source(lo, hi):
+            a, b = np.searchsorted(rows, (lo, hi)).tolist()
+            part = ([([w[lo:hi] for w in words], width)],)
+            return part + ((rows[a:b] - lo, tails[a:b]) if b > a else (None, None))
+
+        return source
+    return lambda lo, hi: (column_cells(values[lo:hi], legend, sep), None, None)
+
+
+def _cut_width(code: np.ndarray, lengths: np.ndarray, sample: int = 4):
+    """The width to cut a table cell at (the texts' ``lengths``, the rows' ``code``), or None: the one
+    of least width plus :data:`CUT_COST` times the share of cut rows, judged on every ``sample``-th row
+    (the choice changes the work, not the text)."""
+    full = int(lengths.max()) if lengths.size else 0
+    counts = np.bincount(code[::sample], minlength=lengths.size)
+    rows = max(int(counts.sum()), 1)
+    best, best_cost = None, float(full)
+    for w in range(2, full):  # a byte of text and MARK at least
+        cost = w + CUT_COST * int(counts[lengths > w].sum()) / rows
+        if cost < best_cost:
+            best, best_cost = w, cost
+    return best
+
+
+_SPLICED = threading.local()
+
+
+def splice_reused(data, tails: list):
+    """:func:`splice` into a buffer kept from call to call (one per thread): a ``memoryview`` valid
+    until the next call, no bytes allocated for the pieces."""
+    marks = np.flatnonzero(np.frombuffer(data, dtype=np.uint8) == MARK[0])
+    if marks.size != len(tails):  # pragma: no cover - the text of a row held MARK
+        raise ValueError(f"{marks.size} marks for {len(tails)} tails")
+    total = len(data) - len(tails) + sum(map(len, tails))
+    buf = getattr(_SPLICED, "buf", None)
+    if buf is None or len(buf) < total:
+        buf = _SPLICED.buf = bytearray(max(total, 2 * len(buf or b"")))  # a new one: views of the old stay valid
+    out = memoryview(buf)
+    src = memoryview(data)
+    o = start = 0
+    for m, t in zip(marks.tolist(), tails):
+        out[o : o + m - start] = src[start:m]
+        o += m - start
+        out[o : o + len(t)] = t
+        o += len(t)
+        start = m + 1
+    out[o:total] = src[start:]
+    return out[:total]
 
 
 def write_bytes(fh, data) -> None:

@@ -151,11 +151,10 @@ class CsvWriter(_Writer):
             self._header = True
 
     def write(self, chunk, result):
-        from .textrows import csv_text, write_bytes
+        from .textrows import csv_passes, write_bytes
 
-        parts = csv_text(self.spec.columns(chunk, result))
-        self._write_header()
-        for part in parts:
+        for part in csv_passes(self.spec.columns(chunk, result), reuse=True):  # each piece written before the next is made
+            self._write_header()
             write_bytes(self.fh, part)
 
     def close(self):

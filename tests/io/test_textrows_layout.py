@@ -112,3 +112,50 @@ def test_few_values_and_rare_others(values):
     code, texts = repeated_values(x, b",")
     assert [texts[k] for k in code.tolist()] == [repr(v).encode() + b"," for v in x.tolist()]
     assert bytes(join_rows(float_cells(x, sep=b"\n"), x.size)) == b"".join(repr(v).encode() + b"\n" for v in x.tolist())
+
+
+@pytest.mark.parametrize("n", [64, 99, 100, 101, 300])
+def test_cut_cells_spliced_back_at_pass_boundaries(n, monkeypatch):
+    # few-valued float columns, cut to a narrow cell, their rare long values spliced back: in the first
+    # and last row of a pass, in two columns of one row, and in a row of its own
+    monkeypatch.setattr(textrows, "ROWS_PER_PASS", 100)
+    monkeypatch.setattr(textrows, "CUT_COST", 1)  # cut whenever a long text is rare
+    rng = np.random.default_rng(n)
+    p = np.ones(n)
+    q = np.zeros(n)
+    long_rows = sorted({64, 99, 100, n - 1} & set(range(64, n)))
+    p[long_rows] = 0.12345678901234567
+    q[long_rows[::2]] = -1.2345678901234567e-100
+    x = rng.random(n)
+    cols = [Column("p", p), Column("x", x), Column("q", q), Column("flag", rng.random(n) < 0.5)]
+    want = rows_of([repr(v) + "," for v in p.tolist()], [repr(v) + "," for v in x.tolist()],
+                   [repr(v) + "," for v in q.tolist()], [("true" if b else "false") + "\n" for b in cols[3].values.tolist()])
+    assert b"".join(csv_text(cols)) == want
+    pieces = []
+    for piece in textrows.csv_passes(cols, reuse=True):  # each piece used before the next is made
+        pieces.append(bytes(piece))
+    assert b"".join(pieces) == want
+    source = textrows._column_source(p, None, b",")
+    assert source(0, n)[0][0][1] < len(b"0.12345678901234567,")  # the cell was cut
+
+
+def test_cut_width_weighs_the_padding_against_the_cut_rows():
+    lengths = np.array([4, 4, 20])
+    rare = np.r_[np.zeros(990, int), np.ones(8, int), np.full(2, 2)]
+    assert textrows._cut_width(rare, lengths, sample=1) == 4
+    common = np.r_[np.zeros(500, int), np.full(500, 2)]
+    assert textrows._cut_width(common, lengths, sample=1) is None
+    assert textrows._cut_width(np.zeros(10, int), np.array([4]), sample=1) is None
+
+
+def test_splice_reused_equals_splice():
+    from dustmap.io.textrows import MARK, splice, splice_reused
+
+    data = bytearray(b"a" + MARK + b"bc" + MARK + MARK + b"d\n" + MARK)
+    tails = [b"1", b"22", b"", b"4444\n"]
+    first = splice_reused(data, tails)
+    assert bytes(first) == splice(bytes(data), tails) == b"a1bc22d\n4444\n"
+    size = len(textrows._SPLICED.buf)
+    big = bytearray(b"x" * size + MARK)
+    assert bytes(splice_reused(big, [b"y" * 3000])) == b"x" * size + b"y" * 3000  # into a larger buffer
+    assert len(textrows._SPLICED.buf) >= size + 3000
