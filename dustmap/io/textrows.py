@@ -11,7 +11,12 @@ the rows, one after another.  Text written this way must not contain NUL (CSV
 and JSON text from dustmap never does).
 
 Work is done :data:`ROWS_PER_PASS` rows at a time, so the temporary arrays
-stay in the processor's cache.
+stay in the processor's cache.  The cost is mostly the squeeze (about a
+nanosecond a padded byte), so a cell is made narrower than its rarest long
+text where that pays: such a text is cut, :data:`MARK` put at the cut, and
+the rest spliced back into the squeezed rows (:func:`table_cell`,
+:func:`splice`, :func:`splice_reused`).  Text written this way must not hold
+:data:`MARK` either.
 """
 
 from __future__ import annotations
