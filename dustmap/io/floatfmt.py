@@ -35,7 +35,7 @@ import numpy as np
 
 from .floatdigits import DELTA, E_HI as _E_HI, E_LO as _E_LO, shortest
 
-__all__ = ["ELEMENTS_PER_CALL", "exact_available", "float_cells", "float_cells_many", "int_cells", "repeated_values", "text_cell", "used_bytes", "shortest", "DELTA"]
+__all__ = ["ELEMENTS_PER_CALL", "exact_available", "float_cells", "float_cells_many", "int_cells", "text_cell", "used_bytes", "shortest", "DELTA"]
 
 _DOT, _ZERO = ord("."), ord("0")
 
@@ -217,7 +217,7 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         Use ``repr`` for all if :func:`exact_available` says so (the check itself passes False).
     few : bool
         Look for a column of few distinct values (probabilities: mostly 0 and 1),
-        formatted once each (:func:`repeated_values`).
+        formatted once each (:func:`dustmap.io.textrows.repeated_values`).
     sep : bytes
         Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
 
@@ -235,10 +235,10 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     if x.size == 0 or (check and not exact_available()):
         return [text_cell([repr(v).encode() + sep for v in x.tolist()])]
     if few and x.size >= 64:
+        from .textrows import repeated_values, table_cell
+
         few_values = repeated_values(x, sep)
         if few_values is not None:
-            from .textrows import table_cell
-
             return [table_cell(*few_values)]
     a = np.abs(x)
     normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
@@ -335,53 +335,6 @@ def used_bytes(words: list) -> int:
         if top:
             return 8 * j + (top.bit_length() + 7) // 8
     return 0
-
-
-def repeated_values(x: np.ndarray, sep: bytes = b""):
-    """A float column of few distinct values as codes into their texts, each formatted once.
-
-    Parameters
-    ----------
-    x : ndarray
-        1-D float64 values (probabilities: mostly 0 and 1).
-    sep : bytes
-        Written after each text.
-
-    Returns
-    -------
-    (ndarray, list of bytes) or None
-        Each row's code and the texts (the values of the first 64 rows, then one per other row);
-        None if those 64 take more than 8 values or more than 1/16 of the rows are others.
-    """
-    bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
-    head = set(bits[:64].tolist())
-    if len(head) > 8:
-        return None
-    u = np.array(sorted(head), dtype=np.int64)
-    if u.size <= 4:  # a comparison per value is quicker than a binary search
-        idx = np.zeros(bits.size, dtype=np.intp)
-        hit = bits == u[0]
-        for j in range(1, u.size):
-            eq = bits == u[j]
-            idx += eq * j
-            hit |= eq
-        miss = np.flatnonzero(~hit)
-    else:
-        idx = np.searchsorted(u, bits)
-        np.minimum(idx, u.size - 1, out=idx)
-        miss = np.flatnonzero(u[idx] != bits)
-    if miss.size > x.size // 16:
-        return None
-    values = np.concatenate([u.view(np.float64), x[miss]])
-    if values.size < 256:  # repr is quicker than the set-up of the vectorized path
-        texts = [repr(v).encode() + sep for v in values.tolist()]
-    else:
-        from .textrows import join_rows
-
-        texts = bytes(join_rows(float_cells(values, few=False) + [b"\n"], values.size)).split(b"\n")[:-1]
-        texts = [t + sep for t in texts]
-    idx[miss] = u.size + np.arange(miss.size)
-    return idx, texts
 
 
 def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray, sep: bytes) -> None:

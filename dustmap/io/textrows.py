@@ -28,9 +28,9 @@ import threading
 
 import numpy as np
 
-from .floatfmt import float_cells, float_cells_many, repeated_values, text_cell
+from .floatfmt import float_cells, float_cells_many, text_cell
 
-__all__ = ["ROWS_PER_PASS", "MARK", "CUT_COST", "code_cell", "column_cells", "csv_passes", "csv_text", "join_rows", "splice", "splice_reused", "table_cell", "write_bytes"]
+__all__ = ["ROWS_PER_PASS", "MARK", "CUT_COST", "code_cell", "column_cells", "csv_passes", "csv_text", "join_rows", "repeated_values", "splice", "splice_reused", "table_cell", "write_bytes"]
 
 #: Rows formatted together (a few MB of temporaries).
 ROWS_PER_PASS = 8192
@@ -310,6 +310,51 @@ def splice_reused(data, tails: list):
         start = m + 1
     out[o:total] = src[start:]
     return out[:total]
+
+
+def repeated_values(x: np.ndarray, sep: bytes = b""):
+    """A float column of few distinct values as codes into their texts, each formatted once.
+
+    Parameters
+    ----------
+    x : ndarray
+        1-D float64 values (probabilities: mostly 0 and 1).
+    sep : bytes
+        Written after each text.
+
+    Returns
+    -------
+    (ndarray, list of bytes) or None
+        Each row's code and the texts (the values of the first 64 rows, then one per other row);
+        None if those 64 take more than 8 values or more than 1/16 of the rows are others.
+    """
+    bits = x.view(np.int64)  # by bit pattern: -0.0 is not 0.0
+    head = set(bits[:64].tolist())
+    if len(head) > 8:
+        return None
+    u = np.array(sorted(head), dtype=np.int64)
+    if u.size <= 4:  # a comparison per value is quicker than a binary search
+        idx = np.zeros(bits.size, dtype=np.intp)
+        hit = bits == u[0]
+        for j in range(1, u.size):
+            eq = bits == u[j]
+            idx += eq * j
+            hit |= eq
+        miss = np.flatnonzero(~hit)
+    else:
+        idx = np.searchsorted(u, bits)
+        np.minimum(idx, u.size - 1, out=idx)
+        miss = np.flatnonzero(u[idx] != bits)
+    if miss.size > x.size // 16:
+        return None
+    values = np.concatenate([u.view(np.float64), x[miss]])
+    if values.size < 256:  # repr is quicker than the set-up of the vectorized path
+        texts = [repr(v).encode() + sep for v in values.tolist()]
+    else:
+        texts = bytes(join_rows(float_cells(values, few=False) + [b"\n"], values.size)).split(b"\n")[:-1]
+        texts = [t + sep for t in texts]
+    idx[miss] = u.size + np.arange(miss.size)
+    return idx, texts
 
 
 def write_bytes(fh, data) -> None:

@@ -101,7 +101,7 @@ def test_float_cells_many_in_groups_equals_one_column_at_a_time(per_call, monkey
 
 @pytest.mark.parametrize("values", [[1.0], [0.0, -0.0], [1.0, 0.5, 0.0], [0.0, 1.0, np.nan, -0.0], [0.1, 0.2, 0.3, 0.4, 0.5, -0.0]])
 def test_few_values_and_rare_others(values):
-    from dustmap.io.floatfmt import repeated_values
+    from dustmap.io.textrows import repeated_values
 
     rng = np.random.default_rng(len(values))
     x = rng.choice(np.array(values), 3000)
