@@ -4,23 +4,11 @@ import numpy as np
 import pytest
 
 import dustmap
+from batch_samples import sample
 from dustmap.io import textrows
 from dustmap.io.batch import Chunk
 from dustmap.io.textrows import csv_text, join_rows, splice, table_cell
 from dustmap.io.writers import BatchSpec
-
-
-def sample(n, seed):
-    rng = np.random.default_rng(seed)
-    mp = 10 ** rng.uniform(-12, 2, n)
-    ratio = 10 ** rng.choice([0.0, 0.5, 3.0, 7.0], n)
-    phi = rng.choice([0.15, 0.3, 0.64, 0.9], (2, n))
-    phi = np.where(rng.random((2, n)) < 0.5, phi, rng.uniform(0.01, 1.0, (2, n)))
-    v = 10 ** rng.uniform(-4, 4, n)
-    v[:20] = [1.0, 10.0, 100.0, 0.0001, 1e4, 2.5, 0.1, 0.3, 1e-3, 3e3] * 2
-    swap = rng.random(n) < 0.5
-    m1, m2 = np.where(swap, mp * ratio, mp), np.where(swap, mp, mp * ratio)
-    return m1, m2, v, phi[0], phi[1]
 
 
 def reference_csv(cols) -> bytes:
