@@ -370,7 +370,7 @@ def int_cells(a: np.ndarray) -> list:
     """
     a = np.asarray(a, dtype=np.int64).ravel()
     m = np.abs(a)
-    if not a.size or m.max() >= 10**16:
+    if not a.size or m.max() >= 10**16 or m.min() < 0:  # abs(INT64_MIN) wraps to itself
         return [text_cell(list(map(str, a.tolist())))]
     nd = np.searchsorted(_POW10, m, side="right").clip(1)  # digits
     w, _ = _digits(m * _POW10[17 - nd])

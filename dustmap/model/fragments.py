@@ -49,8 +49,9 @@ def fragment_mass_in_bins(products, edges) -> np.ndarray:
     -------
     ndarray
         Shape ``products.frag_mass.shape + (len(edges) - 1,)``: the mass per bin
-        (Eq. mass_dist_cum differenced at the edges), summing to at most
-        ``frag_mass``.
+        (Eq. mass_dist_cum differenced at the edges), non-negative, summing to
+        ``frag_mass`` or less up to rounding (the sum of the differences can
+        exceed it by an ulp or so).
 
     Examples
     --------

@@ -167,7 +167,7 @@ def test_the_readme_example_runs():
 
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     block = next(b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "dustmap.draw" in b)
-    ns = {"np": np}
+    ns = {}  # the block runs as it stands (its own imports)
     exec(block, ns)
     d = ns["d"]
     assert L[int(d.label)] in ("S2", "B2") and float(d.products.total_mass) == pytest.approx(1e-3 + 5e-2, rel=1e-15)
