@@ -48,7 +48,8 @@ class Draw:
     growth : int8 codes into :data:`dustmap.GROWTH` of the drawn branch
     probability : the drawn branch's probability
     branch : int8, 0 first-listed outcome, 1 its breakup part, 2 alternative, 3 its breakup part
-    products : :class:`~dustmap.Products` of the drawn branch (``mass``/``phi`` with the trailing 3 slots)
+    products : :class:`~dustmap.Products` of the drawn branch (``mass``/``phi`` with the trailing 3 slots);
+        for a single collision the Outcome's own branch object (shared, not copied), for arrays new arrays
     """
 
     label: np.ndarray
