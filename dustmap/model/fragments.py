@@ -29,8 +29,11 @@ def fragment_mass_below(products, m) -> np.ndarray:
     Broadcasts ``m`` against the collisions' shape; 0 where there is no fragment
     population (or ``m <= 0``), ``frag_mass`` from ``m = frag_largest`` on.
     """
+    m = np.asarray(m, dtype=np.float64)
+    if not np.all(m >= 0):  # also NaN
+        raise ValueError("fragment_mass_below: m must be masses >= 0 [g] (inf: all of the population)")
     return _below(np.asarray(products.frag_mass, dtype=np.float64), np.asarray(products.frag_largest, dtype=np.float64),
-                  float(products.frag_kappa), np.asarray(m, dtype=np.float64))
+                  float(products.frag_kappa), m)
 
 
 def fragment_mass_in_bins(products, edges) -> np.ndarray:

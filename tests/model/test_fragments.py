@@ -81,3 +81,10 @@ def test_cumulative_is_monotone_and_bounded(mass, frac, a, b):
 def test_docstring_examples(module):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+@pytest.mark.parametrize("m", [float("nan"), -1.0, [1e-3, float("nan")]])
+def test_bad_masses_are_refused(m):
+    with pytest.raises(ValueError, match="fragment_mass_below: m must be masses >= 0"):
+        dustmap.fragment_mass_below(_pop(1.0, 1e-3), m)
+    assert dustmap.fragment_mass_below(_pop(1.0, 1e-3), float("inf")) == 1.0
