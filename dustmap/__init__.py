@@ -6,6 +6,7 @@ Library entry points::
     c = classify(m1, m2, v, phi1, phi2)      # types and outcome labels, vectorized
     o = outcome(m1, m2, v, phi1, phi2)       # plus products of every outcome
     d = draw(o, rng)                         # one outcome per collision, drawn (Monte Carlo codes)
+    fragment_mass_in_bins(d.products, edges) # a fragment population on a mass grid (Eq. mass_dist_cum)
     pairs = Pairs(m1, m2, phi1, phi2)        # fixed pairs, new velocities each step
     c = pairs.classify(v)                    # == classify(m1, m2, v, phi1, phi2)
 
