@@ -19,6 +19,7 @@ import numpy as np
 
 from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
+from ..model.draw import branch_probabilities
 from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
 from .floatfmt import float_cells, int_cells, used_bytes
 from .textrows import MARK, ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
@@ -204,18 +205,10 @@ _PRE, _POST = _entry_texts()
 def _entries(c: _Cols):
     """The candidate entries of every row, as :meth:`Classification.outcomes` lists them before filtering
     and sorting: kinds and probabilities, shape (n, 4) (primary, its breakup part, alternative, its breakup part)."""
-    pf = c.p_frag
     lab, alt = c.label.astype(np.int64), c.alt_label.astype(np.int64)
-    pl = c.p_label.astype(np.float64)
     brk = 27 + c.breakup_is_target.astype(np.int64)
-    p_alt = np.where(alt >= 0, 1.0 - pl, 0.0)
-    split1, split2 = (lab == _B1) & (pf > 0), (alt == _B1) & (pf > 0)
     kind = np.stack([lab * 3 + c.growth, brk, alt * 3 + c.alt_growth, brk], axis=1)
-    prob = np.stack([
-        np.where(split1, pl * (1.0 - pf), pl), np.where(split1, pl * pf, 0.0),
-        np.where(split2, p_alt * (1.0 - pf), p_alt), np.where(split2, p_alt * pf, 0.0),
-    ], axis=1)
-    return kind, prob
+    return kind, branch_probabilities(c)
 
 
 def _outcomes(c: _Cols):

@@ -21,9 +21,9 @@ from .jsonlines import _POST, _PRE, _Cols, _entries, classification_jsonl
 
 __all__ = ["outcome_jsonl"]
 
-_MERGED = {LABELS.index(s) for s in ("S1", "S2", "S3")}
-#: entry kind (jsonlines._entries) -> (label, variant): label * 3 + growth, then 27 + breakup_is_target
-_KIND = [(LABELS[k // 3], None) for k in range(27)] + [("B1", "breakup")] * 2
+_MERGED = {"S1", "S2", "S3"}
+#: entry kind (jsonlines._entries) -> (label code, label, variant): label * 3 + growth, then 27 + breakup_is_target
+_KIND = [(k // 3, LABELS[k // 3], None) for k in range(27)] + [(LABELS.index("B1"), "B1", "breakup")] * 2
 #: the text after the probability up to the equations, without the entry's closing brace
 _AFTER = [post[:-1] + b', "equations": ' for post in _POST]
 _EQUATIONS: dict[tuple, bytes] = {}
@@ -64,8 +64,8 @@ def outcome_lists(o, params, lo: int, hi: int) -> list[bytes]:
         entries = []
         for j in sorted((j for j in range(4) if pr[j] > 0), key=lambda j: -pr[j]):
             k = kr[j]
-            label, variant = _KIND[k]
-            cols_j = breakup if variant == "breakup" else (primary if LABELS.index(label) == primary_label[r] else alternative)
+            code, label, variant = _KIND[k]
+            cols_j = breakup if variant == "breakup" else (primary if code == primary_label[r] else alternative)
             entries.append(_entry(k, pr[j], label, variant, cols_j, r, bool(brk[r]),
                                   _equations(label, TYPES[ctype[r]], mp[r], v[r], params, variant), index, kappa))
         out.append(b"[" + b", ".join(entries) + b"]")
@@ -84,7 +84,7 @@ def _entry(k, p, label, variant, cols, r, brk_target, eqs, index, kappa) -> byte
     """One entry of an outcomes list, as :func:`dustmap.io.records.outcome_record` writes it."""
     mass, phi, fm, fl, fphi, m_tr, m_er, dm = cols
     half = "target" if brk_target else "projectile"
-    roles = ["merged" if LABELS.index(label) in _MERGED else "target", "projectile", f"{half}_half"]
+    roles = ["merged" if label in _MERGED else "target", "projectile", f"{half}_half"]
     if variant == "breakup":
         roles[0 if brk_target else 1] = f"{half}_half"
     bodies = [
