@@ -43,7 +43,7 @@ def order_bodies(m1, m2, phi1, phi2):
 
     On equal masses the lower-phi body is the projectile (D16), so the result
     does not depend on argument order.  Inputs must be finite (as
-    :func:`dustmap.model.classify.validate_inputs` ensures).
+    :func:`dustmap.model.inputs.validate_inputs` ensures).
 
     Returns
     -------

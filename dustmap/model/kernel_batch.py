@@ -78,7 +78,7 @@ def run(mod, arrays, p, r_m, stats: dict | None = None) -> dict:
     Raises
     ------
     InputError
-        As :func:`dustmap.classify` (the kernel checks the ranges, :func:`~dustmap.model.classify.check_ranges`
+        As :func:`dustmap.classify` (the kernel checks the ranges, :func:`~dustmap.model.inputs.check_ranges`
         names the first bad value).
     """
     flat = [np.ravel(x) for x in arrays]  # contiguous (a copy only where broadcast)
