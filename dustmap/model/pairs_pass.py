@@ -23,6 +23,17 @@ chunk, :func:`main_pass`
 Comparisons, XORs, products by 0 or 1 and copies only: every output is the
 table's, bit for bit.  The subsets of steps 2, 3 and 5 are indexed within the
 chunk, so that their gathers and scatters hit the cache (:class:`ChunkPlan`).
+
+Measured and not adopted (1e6 pairs, interleaved with classify): comparing
+16-bit keys of v and of the breakpoints (the top half of their float32
+roundings, exact by monotonicity, float64 redo where the keys are equal,
+polygon bands found through those ties) or the float32 roundings themselves
+gave 0.97x-1.08x of this pass's time.  The breakpoint bytes fall from 8 to 2
+or 4 per row, but numpy needs a second pass per row to find the equal keys
+(an ``==`` as large as the ``>=``, then a search of its result), and the
+keys of v cost two more passes per chunk; the few redone pairs gather their
+breakpoints from memory (~1 us each).  The float32 variant also adds 4 bytes
+per pair and row to the plan.
 """
 
 from __future__ import annotations
