@@ -33,7 +33,9 @@ or 4 per row, but numpy needs a second pass per row to find the equal keys
 (an ``==`` as large as the ``>=``, then a search of its result), and the
 keys of v cost two more passes per chunk; the few redone pairs gather their
 breakpoints from memory (~1 us each).  The float32 variant also adds 4 bytes
-per pair and row to the plan.
+per pair and row to the plan.  Doing the 7.8%-filled row of the benchmark
+on its pairs only (SPARSE 0.1, 1-D gathers and scatters instead of this
+module's 2-D ones) measured 0.96x-1.03x, mean 0.98x: within the noise.
 """
 
 from __future__ import annotations
