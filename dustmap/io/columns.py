@@ -86,40 +86,50 @@ def _ordered(c):
     """Label/alt codes, probabilities and growth with the more probable outcome first (as the JSON records).
 
     Swapped rows and rows with an alternative are few: they are changed by index, not with ``np.where``
-    over the chunk (whose branch per element is slow on mixed masks).
+    over the chunk (whose branch per element is slow on mixed masks).  A row is swapped where its
+    alternative is more probable, ``1 - p > p``, which for every float64 ``p`` (rounding included) is
+    ``p < 0.5``: one comparison instead of a subtraction and a comparison.
     """
     lab, alt = np.ravel(c.label).astype(np.int8), np.ravel(c.alt_label).astype(np.int8)  # copies
     g, ag = np.ravel(c.growth).astype(np.int8), np.ravel(c.alt_growth).astype(np.int8)
     p = np.ravel(c.p_label).astype(float)
-    swap = (alt >= 0) & (1.0 - p > p)
+    swap = alt >= 0
+    swap &= p < 0.5
     i = np.flatnonzero(swap)
     if i.size:
         lab[i], alt[i] = alt[i], lab[i]
         g[i], ag[i] = ag[i], g[i]
         p[i] = 1.0 - p[i]
-    has_alt = (alt >= 0) & (p < 1.0)
+    has_alt = alt >= 0
+    has_alt &= p < 1.0
     none = np.negative((~has_alt).view(np.int8))  # -1 where there is no alternative, else 0
     alt |= none  # code -1 (none)
     ag |= none
     return swap, lab, alt, p, has_alt, g, ag
 
 
-def _where(mask: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """``np.where(mask, values, 0.0)`` (float64) for a mask of few rows."""
-    out = np.zeros(mask.shape)
-    i = np.flatnonzero(mask)
-    out[i] = values[i]
-    return out
+def _breakup_probabilities(lab, alt, p, has_alt, p_frag):
+    """``(alt_probability, p_breakup)`` of the ordered codes (:func:`_ordered`), as float64 columns.
+
+    ``alt_probability`` is ``1 - p`` where there is an alternative, else 0; ``p_breakup`` is
+    ``(p [label B1] + (1 - p) [alternative B1]) * p_frag``.  Masked ufuncs on zeroed arrays: no
+    index arrays, no ``1 - p`` of the whole chunk (``alt`` is -1, never B1, where there is no
+    alternative, so the second mask needs no ``has_alt``).
+    """
+    b1 = LABEL_CODES["B1"]
+    alt_p = np.zeros(p.shape)
+    np.subtract(1.0, p, out=alt_p, where=has_alt)
+    p_b1 = np.zeros(p.shape)
+    np.copyto(p_b1, p, where=lab == b1)
+    np.add(p_b1, alt_p, out=p_b1, where=alt == b1)
+    p_b1 *= p_frag
+    return alt_p, p_b1
 
 
 def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
     """The columns of ``dustmap classify --input`` for a classified chunk (``echo``: with the input columns)."""
     _, lab, alt, p, has_alt, g, ag = _ordered(c)
-    b1 = LABEL_CODES["B1"]
-    q = 1.0 - p
-    alt_p = _where(has_alt, q)
-    p_b1 = _where(lab == b1, p)
-    p_b1 += _where(has_alt & (alt == b1), q)
+    alt_p, p_breakup = _breakup_probabilities(lab, alt, p, has_alt, c.p_frag)
     cols = [Column(k, a) for k, a in zip(INPUT_COLUMNS, chunk.arrays)] if echo else []
     cols += [
         Column("type", np.ravel(c.ctype).astype(np.int8, copy=False), LEGENDS["type"]),
@@ -129,7 +139,7 @@ def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
         Column("alt_probability", alt_p),
         Column("growth", g, LEGENDS["growth"]),
         Column("alt_growth", ag, LEGENDS["alt_growth"]),
-        Column("p_breakup", p_b1 * c.p_frag),
+        Column("p_breakup", p_breakup),
         Column("first_is_projectile", np.ravel(c.first_is_projectile).astype(bool, copy=False)),
         Column("in_model_domain", np.ravel(in_model_domain(c.mp, c.mt, c.v))),
     ]
