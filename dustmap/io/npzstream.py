@@ -21,6 +21,7 @@ without the bytes (:func:`dustmap.io.crc32.zeros`).
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import struct
@@ -91,9 +92,34 @@ def _empty_regular_file(fh) -> bool:
 
 
 def _all_zero(buf: np.ndarray) -> bool:
-    """Whether every byte of ``buf`` is zero (its first and last bytes decide most chunks without a pass)."""
+    """Whether every byte of ``buf`` is zero (its first and last bytes decide most chunks without a pass).
+
+    The pass is a maximum of the bytes read as 8-byte words (SIMD; ``any`` converts each element).
+    """
     b = buf.reshape(-1).view(np.uint8)
-    return b.size > 0 and not b[0] and not b[-1] and not b.any()
+    if not b.size or b[0] or b[-1]:
+        return False
+    return not (b.view(np.uint64) if b.size % 8 == 0 else b).max()
+
+
+def _file_descriptor(fh) -> int | None:
+    """The file descriptor of ``fh`` (its buffer flushed), for positioned writes; None for an in-memory buffer."""
+    try:
+        fd = fh.fileno()
+    except (AttributeError, OSError, ValueError):
+        return None
+    fh.flush()
+    return fd
+
+
+def _pwrite(fd: int, data, at: int) -> None:
+    """Write all of ``data`` (a buffer) at file position ``at`` (``os.pwrite`` until done; a short write is continued)."""
+    view = memoryview(data).cast("B")
+    while view:
+        k = os.pwrite(fd, view, at)
+        if k <= 0:  # pragma: no cover - a regular file or device writes something or raises (ENOSPC)
+            raise OSError(errno.EIO, "short write")
+        view, at = view[k:], at + k
 
 
 class NpzStream:
@@ -130,6 +156,7 @@ class NpzStream:
         self.crc = [zlib.crc32(_npy_header(m[1], self.capacity)) for m in self.members]
         self.index = {m[0][:-4].decode(): k for k, m in enumerate(self.members)}
         self.holes = _empty_regular_file(fh)  # unwritten bytes read as zeros
+        self.fd = _file_descriptor(fh)  # positioned writes (one system call each), where fh is a file
 
     def append(self, arrays, crcs=None) -> None:
         """Write the next rows of every column (equal lengths).
@@ -160,12 +187,19 @@ class NpzStream:
         if self.holes and _all_zero(buf):  # left a hole: it reads as zeros
             self.crc[j] = crc32.zeros(self.crc[j], buf.nbytes)
             return
-        self.fh.seek(at)
-        self.fh.write(buf)  # the array's buffer, no bytes copy
+        self._put(buf, at)  # the array's buffer, no bytes copy
         if known is None:
             self.crc[j] = zlib.crc32(buf, self.crc[j])
         else:
             self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
+
+    def _put(self, data, at: int) -> None:
+        """Write ``data`` (bytes or an array) at file position ``at``."""
+        if self.fd is not None:
+            _pwrite(self.fd, data, at)
+        else:
+            self.fh.seek(at)
+            self.fh.write(data)
 
     def close(self, extra=None) -> None:
         """Write the headers, the ``extra`` members (name -> small array) and the central directory."""
@@ -177,34 +211,40 @@ class NpzStream:
             crc = self.crc[j]
             if pad:
                 crc = _crc_zeros(crc, pad)
-                self.fh.seek(data + length - 1)
-                self.fh.write(b"\0")  # the member's last byte: the zero padding exists on disk
+                self._put(b"\0", data + length - 1)  # the member's last byte: the zero padding exists on disk
                 crc = _replace_header_crc(crc, _npy_header(dtype, self.capacity), header, length)
             size = _NPY_HEADER + length
-            self.fh.seek(local)
-            self.fh.write(_local_header(key, crc, size) + header)
+            self._put(_local_header(key, crc, size) + header, local)
             central.append(_central_header(key, crc, size, local))
         offset = self.end
-        self.fh.seek(offset)
+        pieces = []
         for name, arr in (extra or {}).items():
             arr = np.ascontiguousarray(arr)
             payload = _npy_header(arr.dtype, arr.size if arr.ndim else -1) + arr.tobytes()
             key = (name + ".npy").encode()
             crc = zlib.crc32(payload)
-            self.fh.write(_local_header(key, crc, len(payload)) + payload)
+            pieces.append(_local_header(key, crc, len(payload)) + payload)
             central.append(_central_header(key, crc, len(payload), offset))
             offset += _local_header_size(key) + len(payload)
+        self._put(b"".join(pieces), self.end)
         self._finish(central, offset)
 
     def _finish(self, central, cd_offset: int) -> None:
+        """Write the central directory at ``cd_offset``, the ZIP64 end records, and end the file there."""
         cd = b"".join(central)
-        self.fh.write(cd)
         z64 = cd_offset + len(cd)
         n = len(central)
-        self.fh.write(struct.pack("<IQHHIIQQQQ", 0x06064B50, 44, 45, 45, 0, 0, n, n, len(cd), cd_offset))
-        self.fh.write(struct.pack("<IIQI", 0x07064B50, 0, z64, 1))
-        self.fh.write(struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, min(n, 0xFFFF), min(n, 0xFFFF), 0xFFFFFFFF, 0xFFFFFFFF, 0))
+        tail = (
+            cd
+            + struct.pack("<IQHHIIQQQQ", 0x06064B50, 44, 45, 45, 0, 0, n, n, len(cd), cd_offset)
+            + struct.pack("<IIQI", 0x07064B50, 0, z64, 1)
+            + struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, min(n, 0xFFFF), min(n, 0xFFFF), 0xFFFFFFFF, 0xFFFFFFFF, 0)
+        )
+        self._put(tail, cd_offset)
         try:
-            self.fh.truncate()
+            if self.fd is not None:
+                os.ftruncate(self.fd, cd_offset + len(tail))
+            else:
+                self.fh.truncate()
         except OSError:  # a device written in place (-o x.npz -> /dev/null) cannot be truncated, nor needs to be
             pass
