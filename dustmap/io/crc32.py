@@ -1,4 +1,13 @@
-"""CRC-32 (the ZIP checksum, :func:`zlib.crc32`) arithmetic without the data: combining and zero runs.
+"""CRC-32 (the ZIP checksum, :func:`zlib.crc32`): a fast one of the bytes, and arithmetic without them.
+
+:func:`update` is ``zlib.crc32`` with the same values, computed by the
+system's libdeflate where it has one (Debian's ``libdeflate0``, loaded with
+:mod:`ctypes`; carry-less multiplication, ~25 GB/s on this machine's cache-hot
+chunks against ~5 GB/s for zlib 1.2's): the .npz writer and reader checksum
+every byte they write or read (:mod:`dustmap.io.npzstream`,
+:mod:`dustmap.io.npzin`).  Without libdeflate, or with the environment
+variable ``DUSTMAP_CRC32=zlib``, it is :func:`zlib.crc32` itself; the
+library is used only after it has given zlib's checksums on a test message.
 
 CRC-32 is linear over GF(2): the checksum of ``A + B`` follows from those of
 ``A`` and ``B`` and the length of ``B`` (zlib's ``crc32_combine``, which
@@ -14,13 +23,76 @@ This module is a leaf (no dustmap imports).
 
 from __future__ import annotations
 
+import os
+import zlib
 from functools import lru_cache
 
-__all__ = ["combine", "zeros"]
+import numpy as np
+
+__all__ = ["update", "combine", "zeros", "implementation"]
 
 _POLY = 0xEDB88320  # CRC-32 (ISO-HDLC), bit-reflected
 _ONE = 1 << 31  # the polynomial 1 in the reflected representation
 _MASK = 0xFFFFFFFF
+#: Buffers shorter than this go to zlib (a foreign call and its pointer cost ~1-2 us).
+_FAST_MIN = 1 << 12
+_UNSET = object()
+_fast = _UNSET  # libdeflate_crc32, None (zlib), or not looked for yet
+
+
+def _load_fast():
+    """libdeflate's ``libdeflate_crc32`` as a ctypes function, or None (no such library, or DUSTMAP_CRC32=zlib)."""
+    if os.environ.get("DUSTMAP_CRC32", "").strip().lower() == "zlib":
+        return None
+    try:
+        import ctypes
+
+        fn = ctypes.CDLL("libdeflate.so.0").libdeflate_crc32
+    except (ImportError, OSError, AttributeError):
+        return None
+    fn.restype = ctypes.c_uint32
+    fn.argtypes = [ctypes.c_uint32, ctypes.c_void_p, ctypes.c_size_t]
+    probe = np.frombuffer(bytes(range(256)) * 64, np.uint8)  # longer than _FAST_MIN: its folding loop runs
+    for seed in (0, 0x12345678):
+        if fn(seed, probe.__array_interface__["data"][0], probe.size) != zlib.crc32(probe, seed):
+            return None
+    return fn
+
+
+def implementation() -> str:
+    """Which CRC-32 :func:`update` uses: ``"libdeflate"`` or ``"zlib"``."""
+    global _fast
+    if _fast is _UNSET:
+        _fast = _load_fast()
+    return "zlib" if _fast is None else "libdeflate"
+
+
+def update(data, crc: int = 0) -> int:
+    """``zlib.crc32(data, crc)``, by libdeflate where the system has it (the same value, ~5x faster).
+
+    Parameters
+    ----------
+    data : bytes-like or numpy.ndarray
+        C-contiguous bytes (an array's buffer is read in place, read-only arrays too).
+    crc : int
+        The CRC-32 so far (0 to start).
+
+    Returns
+    -------
+    int
+        The continued CRC-32.
+    """
+    global _fast
+    if _fast is _UNSET:
+        _fast = _load_fast()
+    if _fast is not None:
+        try:
+            a = data if isinstance(data, np.ndarray) else np.frombuffer(data, np.uint8)
+        except (TypeError, ValueError, BufferError):  # not a contiguous buffer: zlib says why
+            a = None
+        if a is not None and a.nbytes >= _FAST_MIN and a.flags.c_contiguous:
+            return _fast(crc & _MASK, a.__array_interface__["data"][0], a.nbytes)
+    return zlib.crc32(data, crc)
 
 
 def _multiply(a: int, b: int) -> int:

@@ -2,8 +2,9 @@
 
 An uncompressed member (``numpy.savez``, dustmap's own outputs) is read
 straight from its place in the file into the chunk's array (one copy, no
-decompression), and its CRC-32 is computed chunk by chunk and checked against
-the archive's at the member's end, as :mod:`zipfile` would; each chunk's
+decompression), and its CRC-32 is computed chunk by chunk
+(:func:`dustmap.io.crc32.update`) and checked against the archive's at the
+member's end, as :mod:`zipfile` would; each chunk's
 checksum goes with the chunk (:attr:`dustmap.io.batch.Chunk.crcs`), so the
 .npz writer does not compute it again for the echoed input columns
 (:mod:`dustmap.io.crc32`).  Compressed members are read through
@@ -243,7 +244,7 @@ class NpzReader(BatchReader):
         if not _read_into(fp, arr, m.offset + start * m.dtype.itemsize):
             raise self._err(f"array '{m.name}' is truncated")
         arr.flags.writeable = False  # its bytes must stay those its CRC-32 was computed of
-        crc = zlib.crc32(arr.view(np.uint8))
+        crc = crc32.update(arr)
         m.crc = crc32.combine(m.crc, crc, size)
         return arr, crc
 
@@ -258,7 +259,7 @@ class NpzReader(BatchReader):
                 block = fp.read(min(left, _TAIL_BLOCK))
                 if not block:
                     raise self._err(f"array '{m.name}' is truncated")
-                m.crc = zlib.crc32(block, m.crc)
+                m.crc = crc32.update(block, m.crc)
                 pos, left = pos + len(block), left - len(block)
             if m.crc != m.info.CRC:
                 raise self._err(f"corrupt .npz file (array '{m.name}' fails its CRC-32 check)")

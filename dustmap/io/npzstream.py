@@ -5,8 +5,9 @@ from per-column temporary files writes the output twice.  When the number of
 rows is known in advance (an upper bound suffices), every member's place in
 the archive is known too: :class:`NpzStream` reserves, for each column, a
 ZIP member of ``128 + capacity * itemsize`` bytes (a fixed-size ``.npy``
-header and the data), writes each chunk of each column at its offset, keeps
-the CRC-32 of every member's data as it goes, and at the end writes the
+header and the data), writes each chunk of each column at its offset (one
+``os.pwrite`` of the array's buffer), keeps the CRC-32 of every member's data
+as it goes (:func:`dustmap.io.crc32.update`), and at the end writes the
 ``.npy`` headers (with the true row count), small extra members (legends,
 meta), the ZIP headers and the central directory (ZIP64, stored, no
 compression).  Unused capacity is zero padding at the end of a member, which
@@ -189,7 +190,7 @@ class NpzStream:
             return
         self._put(buf, at)  # the array's buffer, no bytes copy
         if known is None:
-            self.crc[j] = zlib.crc32(buf, self.crc[j])
+            self.crc[j] = crc32.update(buf, self.crc[j])
         else:
             self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
 
