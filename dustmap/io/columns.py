@@ -108,19 +108,27 @@ def _ordered(c):
     return swap, lab, alt, p, has_alt, g, ag
 
 
+def _select(mask: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``np.where(mask, values, 0.0)`` for float64 ``values``, bit for bit: the values' bits ANDed with all-ones
+    or all-zeros words (a cast, a negation and an AND; no branch per element, whatever the mask's density)."""
+    bits = mask.view(np.uint8).astype(np.int64)  # 1 or 0
+    np.negative(bits, out=bits)  # -1 (all ones) or 0
+    bits &= values.view(np.int64)
+    return bits.view(np.float64)
+
+
 def _breakup_probabilities(lab, alt, p, has_alt, p_frag):
     """``(alt_probability, p_breakup)`` of the ordered codes (:func:`_ordered`), as float64 columns.
 
     ``alt_probability`` is ``1 - p`` where there is an alternative, else 0; ``p_breakup`` is
-    ``(p [label B1] + (1 - p) [alternative B1]) * p_frag``.  Masked ufuncs on zeroed arrays: no
-    index arrays, no ``1 - p`` of the whole chunk (``alt`` is -1, never B1, where there is no
-    alternative, so the second mask needs no ``has_alt``).
+    ``(p [label B1] + (1 - p) [alternative B1]) * p_frag``.  The rows with an alternative are few: masked
+    ufuncs on zeroed arrays (``alt`` is -1, never B1, where there is none, so its mask needs no ``has_alt``);
+    a B1 label is common: :func:`_select`.
     """
-    b1 = LABEL_CODES["B1"]
     alt_p = np.zeros(p.shape)
     np.subtract(1.0, p, out=alt_p, where=has_alt)
-    p_b1 = np.zeros(p.shape)
-    np.copyto(p_b1, p, where=lab == b1)
+    b1 = LABEL_CODES["B1"]
+    p_b1 = _select(lab == b1, p)
     np.add(p_b1, alt_p, out=p_b1, where=alt == b1)
     p_b1 *= p_frag
     return alt_p, p_b1

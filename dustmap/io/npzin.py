@@ -34,6 +34,7 @@ __all__ = ["NpzReader"]
 _ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError, ValueError, zlib.error)
 _LOCAL_HEADER = struct.Struct("<4s22xHH")  # signature ... name length, extra field length (30 bytes)
 _TAIL_BLOCK = 1 << 20  # bytes of a member's tail (after the array) checksummed at a time
+_PREADV = hasattr(os, "preadv")
 
 
 def _zip_problem(exc: BaseException) -> str:
@@ -67,16 +68,27 @@ class _Member:
 
 
 def _read_into(fp, arr: np.ndarray, offset: int) -> bool:
-    """Fill ``arr`` with the bytes of ``fp`` at ``offset``; False if the file ends first."""
+    """Fill ``arr`` with the bytes of ``fp`` at ``offset``; False if the file ends first.
+
+    One ``os.preadv`` into the array's buffer (no seek, the file position untouched), continued after a short read.
+    """
     view = memoryview(arr.view(np.uint8))
-    fp.seek(offset)
     got = 0
-    while got < len(view):
+    if _PREADV:
+        fd = fp.fileno()
+        while got < len(view):
+            k = os.preadv(fd, [view[got:]], offset + got)
+            if not k:
+                return False
+            got += k
+        return True
+    fp.seek(offset)  # pragma: no cover - a platform without preadv
+    while got < len(view):  # pragma: no cover
         k = fp.readinto(view[got:])
         if not k:
             return False
         got += k
-    return True
+    return True  # pragma: no cover
 
 
 class NpzReader(BatchReader):

@@ -184,8 +184,11 @@ class NpzStream:
         self.n += k or 0
 
     def _write(self, j: int, at: int, buf: np.ndarray, known: int | None) -> None:
-        """Write ``buf`` at file position ``at`` into member ``j`` and continue its CRC-32."""
-        if self.holes and _all_zero(buf):  # left a hole: it reads as zeros
+        """Write ``buf`` at file position ``at`` into member ``j`` and continue its CRC-32.
+
+        A chunk whose checksum the caller knows (the echoed input, never all zeros) is not tested for zeros.
+        """
+        if self.holes and known is None and _all_zero(buf):  # left a hole: it reads as zeros
             self.crc[j] = crc32.zeros(self.crc[j], buf.nbytes)
             return
         self._put(buf, at)  # the array's buffer, no bytes copy
