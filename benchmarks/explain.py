@@ -277,8 +277,12 @@ def _batch(name: str):
 #: what each batch format's remaining time is, beyond the numbers.
 _BATCH_WHY = {
     "npz": "  The archive is written in one pass: int8 codes with legends, each chunk's columns straight into their "
-           "place in the ZIP64 file (no second copy); the input's stored members are read in place and their CRC-32s "
-           "combined without re-reading.  The rest is building the output columns from the Classification.",
+           "place in the ZIP64 file, one `os.pwrite` of each array's buffer (no second copy); the input's stored "
+           "members are read in place (one `os.preadv` per chunk and member) and their CRC-32s combined without "
+           "re-reading.  Every byte read or written is checksummed once, by libdeflate's CRC-32 where the system "
+           "has it (~5x zlib 1.2's; dustmap/io/crc32.py).  Beyond the library's own chunks the time is the "
+           "page-cache copies (the write floor and the read of the input) and building the output columns "
+           "from the Classification (~10 ns a row).",
     "csv": "  The float columns (the echoed input: five floats of up to 24 characters per row) are formatted "
            "exactly as `repr` would, vectorized (dustmap/io/floatfmt.py), and the rows joined from fixed-width "
            "byte cells (dustmap/io/textrows.py): the time is a few dozen whole-array passes per float column plus "
