@@ -92,13 +92,18 @@ def _empty_regular_file(fh) -> bool:
     return stat.S_ISREG(st.st_mode) and st.st_size == 0
 
 
-def _all_zero(buf: np.ndarray) -> bool:
-    """Whether every byte of ``buf`` is zero (its first and last bytes decide most chunks without a pass).
+def _all_zero(buf: np.ndarray, crc: int | None = None, crc_after: int | None = None) -> bool:
+    """Whether every byte of ``buf`` is zero.
 
-    The pass is a maximum of the bytes read as 8-byte words (SIMD; ``any`` converts each element).
+    Its first and last bytes decide most chunks; then, where the caller has the CRC-32 of the bytes
+    (``crc_after``, continued from ``crc``), one that is not the CRC-32 of zeros decides without a pass
+    over the bytes.  The pass is a maximum of the bytes read as 8-byte words (SIMD; ``any`` converts
+    each element).
     """
     b = buf.reshape(-1).view(np.uint8)
     if not b.size or b[0] or b[-1]:
+        return False
+    if crc_after is not None and crc_after != crc32.zeros(crc, b.size):
         return False
     return not (b.view(np.uint64) if b.size % 8 == 0 else b).max()
 
@@ -186,16 +191,17 @@ class NpzStream:
     def _write(self, j: int, at: int, buf: np.ndarray, known: int | None) -> None:
         """Write ``buf`` at file position ``at`` into member ``j`` and continue its CRC-32.
 
-        A chunk whose checksum the caller knows (the echoed input, never all zeros) is not tested for zeros.
+        A chunk whose checksum the caller knows (the echoed input, never all zeros) is not tested for zeros;
+        another one's checksum is computed first, and tells most chunks from zeros (:func:`_all_zero`).
         """
-        if self.holes and known is None and _all_zero(buf):  # left a hole: it reads as zeros
-            self.crc[j] = crc32.zeros(self.crc[j], buf.nbytes)
-            return
-        self._put(buf, at)  # the array's buffer, no bytes copy
-        if known is None:
-            self.crc[j] = crc32.update(buf, self.crc[j])
-        else:
+        if known is not None:
+            self._put(buf, at)  # the array's buffer, no bytes copy
             self.crc[j] = crc32.combine(self.crc[j], known, buf.nbytes)
+            return
+        crc = crc32.update(buf, self.crc[j])
+        if not (self.holes and _all_zero(buf, self.crc[j], crc)):  # else left a hole: it reads as zeros
+            self._put(buf, at)
+        self.crc[j] = crc
 
     def _put(self, data, at: int) -> None:
         """Write ``data`` (bytes or an array) at file position ``at``."""

@@ -211,3 +211,17 @@ def test_zero_chunks_are_holes_in_a_new_file_and_written_into_an_old_one(tmp_pat
             assert not d["code"].any()
     if hasattr(os.stat(old), "st_blocks"):  # the holes take no space where the file system has them
         assert os.stat(tmp_path / "new.npz").st_blocks * 512 < os.path.getsize(tmp_path / "new.npz") - 1_000_000
+
+
+def test_zero_test_by_checksum_first():
+    from dustmap.io.npzstream import _all_zero
+
+    z = np.zeros(70_000)
+    inner = z.copy()
+    inner[35_000] = 1e-300  # first and last bytes zero: the checksum (or the pass) must find it
+    neg = z.copy()
+    neg[1] = -0.0
+    for buf, want in ((z, True), (inner, False), (neg, False), (z[:0], False)):
+        seed = 12345
+        assert _all_zero(buf) is want
+        assert _all_zero(buf, seed, crc32.update(buf, seed)) is want
