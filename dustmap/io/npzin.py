@@ -2,8 +2,9 @@
 
 An uncompressed member (``numpy.savez``, dustmap's own outputs) is read
 straight from its place in the file into the chunk's array (one copy, no
-decompression), and its CRC-32 is computed chunk by chunk and checked against
-the archive's at the member's end, as :mod:`zipfile` would; each chunk's
+decompression), and its CRC-32 is computed chunk by chunk
+(:func:`dustmap.io.crc32.update`) and checked against the archive's at the
+member's end, as :mod:`zipfile` would; each chunk's
 checksum goes with the chunk (:attr:`dustmap.io.batch.Chunk.crcs`), so the
 .npz writer does not compute it again for the echoed input columns
 (:mod:`dustmap.io.crc32`).  Compressed members are read through
@@ -33,6 +34,7 @@ __all__ = ["NpzReader"]
 _ZIP_ERRORS = (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError, ValueError, zlib.error)
 _LOCAL_HEADER = struct.Struct("<4s22xHH")  # signature ... name length, extra field length (30 bytes)
 _TAIL_BLOCK = 1 << 20  # bytes of a member's tail (after the array) checksummed at a time
+_PREADV = hasattr(os, "preadv")
 
 
 def _zip_problem(exc: BaseException) -> str:
@@ -66,16 +68,27 @@ class _Member:
 
 
 def _read_into(fp, arr: np.ndarray, offset: int) -> bool:
-    """Fill ``arr`` with the bytes of ``fp`` at ``offset``; False if the file ends first."""
+    """Fill ``arr`` with the bytes of ``fp`` at ``offset``; False if the file ends first.
+
+    One ``os.preadv`` into the array's buffer (no seek, the file position untouched), continued after a short read.
+    """
     view = memoryview(arr.view(np.uint8))
-    fp.seek(offset)
     got = 0
-    while got < len(view):
+    if _PREADV:
+        fd = fp.fileno()
+        while got < len(view):
+            k = os.preadv(fd, [view[got:]], offset + got)
+            if not k:
+                return False
+            got += k
+        return True
+    fp.seek(offset)  # pragma: no cover - a platform without preadv
+    while got < len(view):  # pragma: no cover
         k = fp.readinto(view[got:])
         if not k:
             return False
         got += k
-    return True
+    return True  # pragma: no cover
 
 
 class NpzReader(BatchReader):
@@ -243,7 +256,7 @@ class NpzReader(BatchReader):
         if not _read_into(fp, arr, m.offset + start * m.dtype.itemsize):
             raise self._err(f"array '{m.name}' is truncated")
         arr.flags.writeable = False  # its bytes must stay those its CRC-32 was computed of
-        crc = zlib.crc32(arr.view(np.uint8))
+        crc = crc32.update(arr)
         m.crc = crc32.combine(m.crc, crc, size)
         return arr, crc
 
@@ -258,7 +271,7 @@ class NpzReader(BatchReader):
                 block = fp.read(min(left, _TAIL_BLOCK))
                 if not block:
                     raise self._err(f"array '{m.name}' is truncated")
-                m.crc = zlib.crc32(block, m.crc)
+                m.crc = crc32.update(block, m.crc)
                 pos, left = pos + len(block), left - len(block)
             if m.crc != m.info.CRC:
                 raise self._err(f"corrupt .npz file (array '{m.name}' fails its CRC-32 check)")
