@@ -291,23 +291,29 @@ _SPLICED = threading.local()
 
 def splice_reused(data, tails: list):
     """:func:`splice` into a buffer kept from call to call (one per thread): a ``memoryview`` valid
-    until the next call, no bytes allocated for the pieces."""
-    marks = np.flatnonzero(np.frombuffer(data, dtype=np.uint8) == MARK[0])
-    if marks.size != len(tails):  # pragma: no cover - the text of a row held MARK
-        raise ValueError(f"{marks.size} marks for {len(tails)} tails")
+    until the next call, no bytes allocated for the pieces.
+
+    The marks are found one after the other by ``bytearray.find`` (``memchr``: a few hundred marks
+    in a megabyte of rows cost some 0.1 ms, against 0.5 ms for comparing every byte in numpy)."""
     total = len(data) - len(tails) + sum(map(len, tails))
     buf = getattr(_SPLICED, "buf", None)
     if buf is None or len(buf) < total:
         buf = _SPLICED.buf = bytearray(max(total, 2 * len(buf or b"")))  # a new one: views of the old stay valid
     out = memoryview(buf)
     src = memoryview(data)
+    find = (data if hasattr(data, "find") else bytes(data)).find
     o = start = 0
-    for m, t in zip(marks.tolist(), tails):
+    for t in tails:
+        m = find(MARK, start)
+        if m < 0:  # pragma: no cover - fewer marks than tails
+            raise ValueError(f"fewer marks than the {len(tails)} tails")
         out[o : o + m - start] = src[start:m]
         o += m - start
         out[o : o + len(t)] = t
         o += len(t)
         start = m + 1
+    if find(MARK, start) >= 0:  # pragma: no cover - the text of a row held MARK
+        raise ValueError(f"more marks than the {len(tails)} tails")
     out[o:total] = src[start:]
     return out[:total]
 
