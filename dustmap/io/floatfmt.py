@@ -15,17 +15,18 @@ writes them as Python does:
   digits).
 
 The 17 digits are made into three 8-byte words by 4-digit groups from a table
-(:func:`_digits`); the point is placed and the text cut to its length by byte
-masks looked up by ``(point, length)`` (:func:`_body`), the zeros of
-``0.00123`` by a shift (:func:`_zeros_before`); the sign and the suffix are
-cells of their own.
+(:func:`_digits`).  What the text of an element looks like depends on its
+exponent and number of significant digits alone (and the separator written
+after it), so a template per such *key* (:func:`_layout`) says, for each word
+of the text: which bytes are the digits before the point (in place), which
+the digits after it (the digits shifted by one byte past the point, or past
+``0.00`` and the point), and the other bytes: the point, those zeros, the
+exponent suffix ``e+XX`` and the separator.  A word of text is three masks
+and a shift of the digit words; the sign is a cell of its own.
 
 The text comes as *cells* (see :mod:`dustmap.io.textrows`): words of 8
 characters, NUL after each row's text.
 """
-
-from __future__ import annotations
-
 
 from __future__ import annotations
 
@@ -48,22 +49,51 @@ def _tables():
     return groups, tz
 
 
+#: Words of a text at most (the longest: a sign cell, then ``1.2345678901234567e-308`` and a separator of 8 bytes).
+_WORDS = 4
+
+
 @functools.lru_cache(maxsize=None)
-def _layout_tables():
-    """By ``(e - _E_LO) * 18 + nd`` (exponent, significant digits): the body key ``dot * 25 + length``,
-    its length, the zeros ``z`` put before the digits (``0.00123``: the digits ``000123``, the point
-    after the first), the row of the exponent suffix (-1: none)."""
+def _layout(sep: bytes):
+    """The text of every ``key = (e - _E_LO) * 18 + nd`` (decimal exponent, significant digits) followed by
+    ``sep``, as a template of :data:`_WORDS` words each: where the digits go and the bytes in between.
+
+    Returns ``(before, after, const, shift, length)``: ``before[j][key]``, ``after[j][key]`` byte masks of
+    word ``j`` (the digits before the point, in place; those after it, shifted ``shift[key]`` bits
+    towards the end), ``const[j][key]`` the other bytes (the point, the zeros of ``0.00123``, the
+    exponent suffix ``e+XX``, ``sep``), ``length[key]`` the bytes of the text.  The digits never reach
+    the last word (at most byte 21: ``0.000`` and 17 digits).
+    """
+    if len(sep) > 8:
+        raise ValueError("a separator of at most 8 bytes")
     e = np.repeat(np.arange(_E_LO, _E_HI + 1), 18)
-    nd = np.tile(np.arange(18), _E_HI - _E_LO + 1)
-    pos = (e >= 0) & (e < 16)
-    small = (e >= -4) & (e < 0)
-    expo = ~(pos | small)
-    z = np.where(small, -e, 0)
-    dot_e = expo & (nd > 1)
-    dot = np.where(pos, e, np.where(dot_e | small, 0, 17))
-    length = np.where(pos, np.maximum(nd, e + 2) + 1, nd + dot_e + np.where(small, z + 1, 0)).clip(0, 24)
-    suffix_row = np.where(expo, e - _E_LO, -1)  # -1: none
-    return (dot * 25 + length).astype(np.int64), length.astype(np.int64), z.astype(np.int64), suffix_row
+    nd = np.tile(np.arange(18), _E_HI - _E_LO + 1).clip(1)  # nd = 0 never occurs
+    pos = (e >= 0) & (e < 16)  # 123.0
+    small = (e >= -4) & (e < 0)  # 0.00123
+    sci = ~(pos | small)  # 1.23e-05
+    z = np.where(small, -e, 0)  # zeros before the digits, the one before the point included
+    body = np.where(pos, np.maximum(nd, e + 2) + 1, np.where(small, z + 1 + nd, nd + (nd > 1)))
+    first = np.where(small, z + 1, np.where(pos, e + 2, 2))  # the first byte after the point
+    u = np.arange(8 * _WORDS)[None, :]
+    before = np.where(pos[:, None], u <= e[:, None], sci[:, None] & (u == 0))
+    after = (u >= first[:, None]) & (u < body[:, None])
+    const = np.zeros(before.shape, dtype=np.uint8)
+    dot = np.where(pos, e + 1, np.where(small | (nd > 1), 1, -1))  # -1: none (1e-05)
+    const[u == dot[:, None]] = _DOT
+    const[small[:, None] & ((u == 0) | ((u >= 2) & (u <= z[:, None])))] = _ZERO
+    tails = [(f"e{v:+03d}".encode() if not -4 <= v < 16 else b"") + sep for v in range(_E_LO, _E_HI + 1)]
+    tail = np.array(tails, dtype="S16").view(np.uint8).reshape(len(tails), 16)
+    row = e - _E_LO
+    rel = u - body[:, None]
+    at = (rel >= 0) & (rel < np.array(list(map(len, tails)))[row][:, None])
+    const[at] = tail[np.broadcast_to(row[:, None], at.shape)[at], rel[at]]
+    length = body + np.array(list(map(len, tails)))[row]
+
+    def words(a):
+        return np.ascontiguousarray(a.astype(np.uint8).view("<u8").T)
+
+    shift = (8 * np.where(small, z + 1, 1)).astype(np.uint64)
+    return words(np.where(before, 0xFF, 0)), words(np.where(after, 0xFF, 0)), words(const), shift, length.astype(np.int64)
 
 
 def _words(texts: list[str]) -> np.ndarray:
@@ -124,66 +154,6 @@ def _digits(G: np.ndarray):
     return (w0, w1, gd), nd
 
 
-@functools.lru_cache(maxsize=None)
-def _body_masks() -> np.ndarray:
-    """Per ``dot * 25 + length``: the byte masks (3 words each) of the digits before the point,
-    of the digits after it (shifted by one byte), and the point itself: shape ``(3, 3, 18 * 25)``."""
-    out = np.zeros((3, 18 * 25, 24), dtype=np.uint8)
-    u = np.arange(24)
-    for dot in range(18):
-        for length in range(25):
-            k = dot * 25 + length
-            out[0, k] = np.where((u <= dot) & (u < length), 0xFF, 0)
-            out[1, k] = np.where((u >= dot + 2) & (u < length), 0xFF, 0)
-            out[2, k] = np.where((u == dot + 1) & (u < length), _DOT, 0)
-    return np.ascontiguousarray(out.view("<u8").transpose(0, 2, 1))
-
-
-def _body(w: tuple, k: np.ndarray) -> list:
-    """The digits (:func:`_digits` words) with the point placed and the length cut as body key ``k`` says: 3 words."""
-    before, after, point = _body_masks()
-    out = []
-    carry = None
-    for j in range(3):
-        word = w[j]
-        shifted = word << np.uint64(8)
-        if carry is not None:
-            shifted |= carry
-        carry = word >> np.uint64(56)
-        o = np.bitwise_and(word, before[j][k])
-        shifted &= after[j][k]
-        o |= shifted
-        o |= point[j][k]
-        out.append(o)
-    return out
-
-
-def _zeros_before(w: tuple, z: np.ndarray) -> tuple:
-    """The digit words with ``z`` (0 to 4) zeros put before the digits (a shift by ``z`` bytes); the
-    words are changed in place where few elements have zeros (``0.00123`` among others)."""
-    i = np.flatnonzero(z)
-    if 4 * i.size > z.size:
-        return _shifted(w, z)
-    w0, w1, w2 = w
-    w0[i], w1[i], w2[i] = _shifted((w0[i], w1[i], w2[i]), z[i])
-    return w
-
-
-def _shifted(w: tuple, z: np.ndarray) -> tuple:
-    """The words ``w`` shifted by ``z`` bytes, with ``z`` zeros in front."""
-    s = z.astype(np.uint64)
-    s <<= np.uint64(3)  # bits
-    back = np.uint64(64) - s  # shifting by 64 gives 0
-    w0, w1, w2 = w
-    w2 = (w2 << s) | (w1 >> back)
-    w1 = (w1 << s) | (w0 >> back)
-    w0 = (w0 << s) | _ZEROS[z]
-    return w0, w1, w2
-
-
-_ZEROS = np.array([int.from_bytes(b"0" * z, "little") for z in range(5)], dtype=np.uint64)
-
-
 def text_cell(texts: list, words: int = 0):
     """A cell (see :func:`float_cells`) of strings.
 
@@ -219,13 +189,14 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         Look for a column of few distinct values (probabilities: mostly 0 and 1),
         formatted once each (:func:`dustmap.io.textrows.repeated_values`).
     sep : bytes
-        Written after each text (a CSV comma: one cell fewer to join; at most 3 bytes).
+        Written after each text (a CSV comma: one cell fewer to join; at most 8 bytes).
 
     Returns
     -------
     list of (list of ndarray, int)
-        One to three cells ``(words, width)`` (sign, digits, exponent and
-        ``sep``; or a constant ``sep``): ``words`` ``k`` arrays of
+        One or two cells ``(words, width)``: the sign (one word) if any
+        element is negative, then the text and ``sep`` (at least two words;
+        one cell of a table for few distinct values): ``words`` ``k`` arrays of
         little-endian uint64, the ``j``-th holding characters ``8j`` to
         ``8j + 7`` of each row, NUL after the row's text; ``width`` the bytes
         any row uses (at most ``8 * k``).  Element ``i``'s text is the non-NUL
@@ -250,36 +221,38 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
     cells = _cells(G, e, np.signbit(x), sep)
     bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
     if bad.size:
-        _fallback(cells, 1 if len(cells[0][0]) == 1 else 0, bad, x, sep)
-    if sep and len(cells[-1][0]) == 3:  # no exponent cell to carry it
-        cells.append(sep)
+        _fallback(cells, bad, x, sep)
     return cells
 
 
 def _cells(G: np.ndarray, e: np.ndarray, neg: np.ndarray, sep: bytes) -> list:
-    """The cells of digits ``G`` at exponent ``e``: the sign if any is negative, the digits with the
-    point (and the zeros of ``0.00123``), the exponent (with ``sep``) if any is in scientific notation."""
+    """The cells of digits ``G`` at exponent ``e``: the sign if any is negative, then the text (the digits,
+    the point, the zeros of ``0.00123``, the exponent suffix and ``sep``) in at least two words."""
     w, nd = _digits(G)
     key = e * 18
     key += nd
     key -= _E_LO * 18
-    body_key, length, lead_z, suffix_row = _layout_tables()
-    z = lead_z[key]
-    if z.max():
-        w = _zeros_before(w, z)
-    cells = [(_body(w, body_key[key]), int(length[key].max()))]
+    before, after, const, shift, length = _layout(sep)
+    width = int(length[key].max())
+    sb = shift[key]
+    back = np.subtract(np.uint64(64), sb)
+    words = []
+    for j in range(max(2, -(-width // 8))):
+        if j >= len(w):  # only the suffix and sep reach this word
+            words.append(const[j][key])
+            continue
+        o = np.bitwise_and(w[j], before[j][key])
+        shifted = w[j] << sb
+        if j:
+            shifted |= w[j - 1] >> back
+        shifted &= after[j][key]
+        o |= shifted
+        o |= const[j][key]
+        words.append(o)
+    cells = [(words, width)]
     if neg.any():
         cells.insert(0, ([np.multiply(neg, np.uint64(ord("-")), dtype=np.uint64)], 1))
-    row = suffix_row[key]
-    if row.max() >= 0:
-        cells.append(([_suffixes(sep)[row]], (5 if e.min() <= -100 or e.max() >= 100 else 4) + len(sep)))
     return cells
-
-
-@functools.lru_cache(maxsize=None)
-def _suffixes(sep: bytes) -> np.ndarray:
-    """Words of the exponent suffixes (by ``e - _E_LO``) followed by ``sep``; the last row: ``sep`` alone."""
-    return _words([f"e{v:+03d}".encode() + sep for v in range(_E_LO, _E_HI + 1)] + [sep])
 
 
 #: Elements formatted by one :func:`float_cells` call at most in :func:`float_cells_many`: its
@@ -337,22 +310,23 @@ def used_bytes(words: list) -> int:
     return 0
 
 
-def _fallback(cells: list, i: int, bad: np.ndarray, x: np.ndarray, sep: bytes) -> None:
-    """Rows ``bad`` written by ``repr`` itself, into the digits cell ``cells[i]`` (the others cleared
-    there, but for ``sep`` in an exponent cell)."""
-    texts = list(map(repr, x[bad].tolist()))
-    for words, _ in cells:
-        for col in words:
-            col[bad] = 0
-    if i + 1 < len(cells):
-        cells[i + 1][0][0][bad] = _suffixes(sep)[-1]
-    body, width = cells[i]
-    for col, text in zip(body, text_cell(texts, 3)[0]):
+def _fallback(cells: list, bad: np.ndarray, x: np.ndarray, sep: bytes) -> None:
+    """Rows ``bad`` written by ``repr`` itself (then ``sep``) into the text cell, the last of ``cells``
+    (the sign cell, if any, cleared there)."""
+    texts = [repr(v).encode() + sep for v in x[bad].tolist()]
+    if len(cells) == 2:
+        cells[0][0][0][bad] = 0
+    words, width = cells[-1]
+    new, got = text_cell(texts, len(words))
+    words = words + [np.zeros_like(words[0]) for _ in range(len(new) - len(words))]
+    for col, text in zip(words, new):
         col[bad] = text
-    cells[i] = (body, max(width, max(map(len, texts))))
+    cells[-1] = (words, max(width, got))
 
 
 _POW10 = 10 ** np.arange(17, dtype=np.int64)
+#: Per word ``j`` and length ``nd``: the mask of the first ``nd`` bytes of a text.
+_PREFIX = np.ascontiguousarray(np.where(np.arange(24)[None, :] < np.arange(18)[:, None], 0xFF, 0).astype(np.uint8).view("<u8").T)
 
 
 def int_cells(a: np.ndarray) -> list:
@@ -374,7 +348,8 @@ def int_cells(a: np.ndarray) -> list:
         return [text_cell(list(map(str, a.tolist())))]
     nd = np.searchsorted(_POW10, m, side="right").clip(1)  # digits
     w, _ = _digits(m * _POW10[17 - nd])
-    cells = [(_body(w, nd + 17 * 25), int(nd.max()))]
+    width = int(nd.max())
+    cells = [([np.bitwise_and(w[j], _PREFIX[j][nd]) for j in range(-(-width // 8))], width)]
     neg = a < 0
     if neg.any():
         cells.insert(0, ([np.where(neg, ord("-"), 0).astype(np.uint64)], 1))
