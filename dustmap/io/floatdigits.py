@@ -39,7 +39,10 @@ mantissa, if it reads back and is not a near-tie (those go to ``repr``).
 If the rounded 16-digit mantissa does not read back, no 16-digit string does
 (the neighbour on the other side is farther and its gap no larger), except
 next to a power of two, where the element goes to ``repr``.  Seventeen digits
-always read back.
+always read back: the nearest integer to ``y`` is within ``1/2``, and ``h`` is
+above ``0.555`` (``M >= 1e16``, ``m < 2``) away from a power of two (those go to
+``repr`` if they need 17 digits), so only near-ties (``|f - 1/2| <= DELTA``)
+are left to ``repr``; the 17 digits are then ``M + (f >= 1/2)``.
 
 The digits are rendered as text by :mod:`dustmap.io.floatfmt`.
 """
@@ -139,16 +142,14 @@ def _exponent_and_scaled(a: np.ndarray):
 def _grid(c: np.ndarray, R: np.ndarray, f: np.ndarray, D: int):
     """For the multiples of ``D`` near ``y = M + f`` (``M = c + R``, ``c`` the multiple of ``D`` at or
     below ``M``, ``0 <= R < D``): the distance ``d`` to the nearest, that multiple, and whether it is
-    below ``y``.  ``c`` is updated in place; no ``np.where`` (its branch per element mispredicts on
-    random data)."""
+    above ``y``.  ``c`` is updated in place; no ``np.where`` (its branch per element mispredicts on
+    random data).  The distance ``min(y - c, c + D - y)`` is good to ``2e-14`` beyond the error of ``y``
+    (two roundings of numbers below ``D <= 100``), far inside the margin :data:`DELTA`."""
     d = R + f  # y - c, in [0, D)
-    below = d < 0.5 * D
-    up = np.multiply(~below, D, dtype=np.int64)
-    c += up
-    d -= 0.5 * D
-    np.abs(d, out=d)
-    np.subtract(0.5 * D, d, out=d)
-    return d, c, below
+    up = d >= 0.5 * D
+    c += np.multiply(up, D, dtype=np.int64)
+    np.minimum(d, D - d, out=d)
+    return d, c, up
 
 
 def _select(G: np.ndarray, other: np.ndarray, take: np.ndarray) -> np.ndarray:
@@ -199,28 +200,25 @@ def shortest(a: np.ndarray):
     c15 = q10 // 10
     c15 *= 100
     r100 = M - c15
-    d15, G, below = _grid(c15, r100, f, 100)
+    d15, G, up = _grid(c15, r100, f, 100)
     if pow2 is not None:
-        h_ok, h_no = _limits(h, pow2, below)
+        h_ok, h_no = _limits(h, pow2, ~up)
     ok = d15 < h_ok
     more = d15 > h_no
-    d16, G16, below = _grid(c16, r10, f, 10)
+    d16, G16, up = _grid(c16, r10, f, 10)
     if pow2 is not None:
-        h_ok, h_no = _limits(h, pow2, below)
+        h_ok, h_no = _limits(h, pow2, ~up)
     take16 = (d16 < h_ok) & (d16 < 5.0 - DELTA)  # and not a near-tie
     take16 &= more
     t = f - 0.5
     np.abs(t, out=t)
-    if pow2 is not None:
-        h_ok = _limits(h, pow2, f < 0.5)[0]
-    take17 = (0.5 - t < h_ok) & (t > DELTA) & (d16 > h_no)
+    take17 = (t > DELTA) & (d16 > h_no)  # not a near-tie; the nearest integer always reads back (h > 0.555)
     take17 &= more
     if pow2 is not None:
         take17 &= ~pow2  # next to a power of two another 16-digit string may read back
     ok |= take16
     ok |= take17
-    G17 = np.floor(f + 0.5).astype(np.int64)
-    G17 += M
+    G17 = M + (f >= 0.5)  # where taken f is not within DELTA of 0.5
     G = _select(_select(G, G17, take17), G16, take16)
     if bad is not None:
         ok &= ~bad

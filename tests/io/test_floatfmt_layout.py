@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dustmap.io import floatfmt
+from dustmap.io import floatdigits, floatfmt
 from dustmap.io.floatfmt import float_cells
 from dustmap.io.textrows import join_rows
 
@@ -78,3 +78,29 @@ def test_layout_table_digits_stay_in_the_first_three_words():
 def test_any_bit_pattern_with_any_separator(bits, sep):
     x = np.array(bits, dtype=np.uint64).view(np.float64)
     assert joined(x, sep) == want(x, sep)
+
+
+def test_ties_at_the_17th_digit():
+    # x = odd * 2**(e - 17) in [10**e, 10**(e+1)): x * 10**(16 - e) ends in exactly .5, a tie between two
+    # 17-digit strings (left to repr); and the floats around them
+    rng = np.random.default_rng(17)
+    out = []
+    for e in range(-5, 16):
+        lo, hi = 10.0**e / 2.0 ** (e - 17), min(10.0 ** (e + 1) / 2.0 ** (e - 17), 2.0**53)
+        odd = 2 * rng.integers(int(lo) // 2 + 1, int(hi) // 2 - 1, 2000) + 1
+        out.append(np.ldexp(odd.astype(np.float64), e - 17))
+    x = np.concatenate(out)
+    assert (~floatdigits.shortest(x)[2]).mean() > 0.1  # ties of 17 digits that 16 cannot replace: left to repr
+    x = np.concatenate([x, np.nextafter(x, 0), np.nextafter(x, np.inf), -x])
+    for sep in (b"", b","):
+        assert joined(x, sep) == want(x, sep)
+
+
+@pytest.mark.parametrize("digits", [15, 16, 17])
+def test_values_of_15_16_17_digits_at_every_exponent(digits):
+    rng = np.random.default_rng(digits)
+    m = rng.integers(10 ** (digits - 1), 10**digits, 20_000)
+    k = rng.integers(-320, 292, m.size)
+    x = np.array([float(f"{a}e{b}") for a, b in zip(m.tolist(), k.tolist())])
+    x = x[np.isfinite(x)]
+    assert joined(x, b",") == want(x, b",")
