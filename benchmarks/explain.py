@@ -280,9 +280,12 @@ _BATCH_WHY = {
            "place in the ZIP64 file (no second copy); the input's stored members are read in place and their CRC-32s "
            "combined without re-reading.  The rest is building the output columns from the Classification.",
     "csv": "  The float columns (the echoed input: five floats of up to 24 characters per row) are formatted "
-           "exactly as `repr` would, vectorized (dustmap/io/floatfmt.py), and the rows joined from fixed-width "
-           "byte cells (dustmap/io/textrows.py): the time is a few dozen whole-array passes per float column plus "
-           "the byte-proportional join.",
+           "exactly as `repr` would, vectorized: the shortest digits proven per element (dustmap/io/floatdigits.py), "
+           "then each float's whole text (point, zeros of 0.00123, exponent suffix and comma) in one cell from a "
+           "template per exponent and digit count (dustmap/io/floatfmt.py), and the rows joined from those "
+           "fixed-width byte cells (dustmap/io/textrows.py): some 80 whole-array numpy steps per float (about "
+           "0.35 s of the 5e6 echoed floats) plus the byte-proportional join (the cells laid side by side, then "
+           "their NUL padding deleted by `bytearray.translate`, about 0.2 s).",
     "csv --no-echo": "  Without the echo only the probabilities (few distinct values, formatted once) and the codes "
                      "remain: the join of the cells dominates.",
     "jsonl": "  Each line is a self-describing record of the JSON contract (docs/cli.md): the meta (schema, version, "
