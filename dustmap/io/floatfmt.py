@@ -49,7 +49,7 @@ def _tables():
     return groups, tz
 
 
-#: Words of a text at most (the longest: a sign cell, then ``1.2345678901234567e-308`` and a separator of 8 bytes).
+#: Words of a text at most (the longest: ``1.2345678901234567e-308`` and a separator of 8 bytes; the sign is a cell of its own).
 _WORDS = 4
 
 
@@ -94,11 +94,6 @@ def _layout(sep: bytes):
 
     shift = (8 * np.where(small, z + 1, 1)).astype(np.uint64)
     return words(np.where(before, 0xFF, 0)), words(np.where(after, 0xFF, 0)), words(const), shift, length.astype(np.int64)
-
-
-def _words(texts: list[str]) -> np.ndarray:
-    """Strings of up to 8 ASCII characters as little-endian uint64 words (character ``j`` in byte ``j``)."""
-    return np.array(texts, dtype="S8").view("<u8")
 
 
 @functools.lru_cache(maxsize=None)
