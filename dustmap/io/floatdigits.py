@@ -130,10 +130,9 @@ def _exponent_and_scaled(a: np.ndarray):
     """
     e = np.floor(np.log10(a)).astype(np.int64)
     M, f = _scaled(a, e)
-    off = _outside(M)
-    if not off.any():
+    if M.min() >= 10**16 and M.max() < 10**17:
         return e, M, f, None
-    i = np.flatnonzero(off)
+    i = np.flatnonzero(_outside(M))
     e[i] += np.where(M[i] >= 10**17, 1, -1)
     M[i], f[i] = _scaled(a[i], e[i])
     return e, M, f, _outside(M)

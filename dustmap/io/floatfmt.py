@@ -207,45 +207,53 @@ def float_cells(x: np.ndarray, check: bool = True, few: bool = True, sep: bytes 
         if few_values is not None:
             return [table_cell(*few_values)]
     a = np.abs(x)
-    normal = (a >= 2.2250738585072014e-308) & (a <= 1.7976931348623157e308)  # not zero, subnormal, inf, nan
-    everywhere = bool(normal.all())
+    tiny, huge = 2.2250738585072014e-308, 1.7976931348623157e308
+    everywhere = bool(a.min() >= tiny and a.max() <= huge)  # no zero, subnormal, inf or nan (nan: both nan)
+    normal = None if everywhere else (a >= tiny) & (a <= huge)
     G, e, ok = shortest(a if everywhere else np.where(normal, a, 1.0))
     zero = None if everywhere else a == 0
     if zero is not None and zero.any():
         G[zero], e[zero] = 0, 0
-    cells = _cells(G, e, np.signbit(x), sep)
-    bad = np.flatnonzero(~ok) if everywhere else np.flatnonzero(~(ok & normal | zero))
-    if bad.size:
+    neg = np.signbit(x) if x.view(np.int64).min() < 0 else None  # the sign bit, of -0.0 too
+    cells = _cells(G, e, neg, sep)
+    if everywhere:
+        bad = None if ok.all() else np.flatnonzero(~ok)
+    else:
+        bad = np.flatnonzero(~(ok & normal | zero))
+    if bad is not None and bad.size:
         _fallback(cells, bad, x, sep)
     return cells
 
 
-def _cells(G: np.ndarray, e: np.ndarray, neg: np.ndarray, sep: bytes) -> list:
-    """The cells of digits ``G`` at exponent ``e``: the sign if any is negative, then the text (the digits,
-    the point, the zeros of ``0.00123``, the exponent suffix and ``sep``) in at least two words."""
+def _cells(G: np.ndarray, e: np.ndarray, neg, sep: bytes) -> list:
+    """The cells of digits ``G`` at exponent ``e``: the sign if any is negative (``neg``: where, or None
+    if none is), then the text (the digits, the point, the zeros of ``0.00123``, the exponent suffix and
+    ``sep``) in at least two words.  The templates are looked up by ``np.take`` (``mode="clip"``: no
+    bounds check; every key of a finite float is in the tables)."""
     w, nd = _digits(G)
     key = e * 18
     key += nd
     key -= _E_LO * 18
     before, after, const, shift, length = _layout(sep)
-    width = int(length[key].max())
-    sb = shift[key]
+    width = int(np.take(length, key, mode="clip").max())
+    sb = np.take(shift, key, mode="clip")
     back = np.subtract(np.uint64(64), sb)
     words = []
     for j in range(max(2, -(-width // 8))):
         if j >= len(w):  # only the suffix and sep reach this word
-            words.append(const[j][key])
+            words.append(np.take(const[j], key, mode="clip"))
             continue
-        o = np.bitwise_and(w[j], before[j][key])
+        o = np.take(before[j], key, mode="clip")
+        o &= w[j]
         shifted = w[j] << sb
         if j:
             shifted |= w[j - 1] >> back
-        shifted &= after[j][key]
+        shifted &= np.take(after[j], key, mode="clip")
         o |= shifted
-        o |= const[j][key]
+        o |= np.take(const[j], key, mode="clip")
         words.append(o)
     cells = [(words, width)]
-    if neg.any():
+    if neg is not None:
         cells.insert(0, ([np.multiply(neg, np.uint64(ord("-")), dtype=np.uint64)], 1))
     return cells
 
