@@ -50,7 +50,6 @@ The digits are rendered as text by :mod:`dustmap.io.floatfmt`.
 from __future__ import annotations
 
 import functools
-from fractions import Fraction
 
 import numpy as np
 
@@ -65,18 +64,26 @@ E_LO, E_HI = -330, 310  # decimal exponents covered by the tables
 
 
 def _pow10_parts(s: int) -> tuple[int, float, float, float]:
-    """``10**s == 2**t * (mh + ml)`` to 106 bits, ``1 <= mh < 2``, and ``mh`` split in halves: ``(t, mh_hi, mh_lo, ml)``."""
-    v = Fraction(10) ** s
-    t = v.numerator.bit_length() - v.denominator.bit_length()
-    if v < Fraction(2) ** t:
+    """``10**s == 2**t * (mh + ml)`` to 106 bits, ``1 <= mh < 2``, and ``mh`` split in halves: ``(t, mh_hi, mh_lo, ml)``.
+
+    Exact integer arithmetic: ``m = num / den`` with ``10**s = 2**t m``; Python's true division of
+    two integers is correctly rounded, so ``mh = num / den`` is ``m`` rounded, and ``ml`` the
+    rounded rest ``m - mh = (num 2**52 - k den) / (den 2**52)`` with ``mh = k / 2**52`` exactly.
+    """
+    num, den = (10**s, 1) if s >= 0 else (1, 10**-s)
+    t = num.bit_length() - den.bit_length()  # 2**t <= 10**s < 2**(t + 2)
+    if (num < den << t) if t >= 0 else ((num << -t) < den):
         t -= 1
-    m = v / Fraction(2) ** t
-    mh = float(m)  # correctly rounded
-    ml = float(m - Fraction(mh))
+    if t >= 0:
+        den <<= t
+    else:
+        num <<= -t
+    mh = num / den  # correctly rounded
+    k = int(mh * (1 << 52))  # exact: 1 <= mh < 2 has 52 bits after the point
+    ml = (num * (1 << 52) - k * den) / (den << 52)
     c = _SPLIT * mh
     hi = c - (c - mh)
     return t, hi, mh - hi, ml
-
 
 
 @functools.lru_cache(maxsize=None)

@@ -44,8 +44,10 @@ _DOT, _ZERO = ord("."), ord("0")
 @functools.lru_cache(maxsize=None)
 def _tables():
     """The 4-digit groups as words (character ``j`` in byte ``j``) and their trailing zeros."""
-    groups = np.array([f"{v:04d}" for v in range(10_000)], dtype="S4").view("<u4").astype(np.uint64)
-    tz = np.array([4 - len(f"{v:04d}".rstrip("0")) for v in range(10_000)], dtype=np.int64)
+    v = np.arange(10_000)
+    chars = (np.stack([v // 1000, v // 100 % 10, v // 10 % 10, v % 10], axis=1) + _ZERO).astype(np.uint8)
+    groups = np.ascontiguousarray(chars).view("<u4").ravel().astype(np.uint64)  # f"{v:04d}", character j in byte j
+    tz = (v % 10 == 0).astype(np.int64) + (v % 100 == 0) + (v % 1000 == 0) + (v == 0)  # 4 - len(f"{v:04d}".rstrip("0"))
     return groups, tz
 
 
@@ -66,15 +68,15 @@ def _layout(sep: bytes):
     """
     if len(sep) > 8:
         raise ValueError("a separator of at most 8 bytes")
-    e = np.repeat(np.arange(_E_LO, _E_HI + 1), 18)
-    nd = np.tile(np.arange(18), _E_HI - _E_LO + 1).clip(1)  # nd = 0 never occurs
+    e = np.repeat(np.arange(_E_LO, _E_HI + 1, dtype=np.int16), 18)  # small integers: a table built in ~3 ms
+    nd = np.tile(np.arange(18, dtype=np.int16), _E_HI - _E_LO + 1).clip(1)  # nd = 0 never occurs
     pos = (e >= 0) & (e < 16)  # 123.0
     small = (e >= -4) & (e < 0)  # 0.00123
     sci = ~(pos | small)  # 1.23e-05
     z = np.where(small, -e, 0)  # zeros before the digits, the one before the point included
     body = np.where(pos, np.maximum(nd, e + 2) + 1, np.where(small, z + 1 + nd, nd + (nd > 1)))
     first = np.where(small, z + 1, np.where(pos, e + 2, 2))  # the first byte after the point
-    u = np.arange(8 * _WORDS)[None, :]
+    u = np.arange(8 * _WORDS, dtype=np.int16)[None, :]
     before = np.where(pos[:, None], u <= e[:, None], sci[:, None] & (u == 0))
     after = (u >= first[:, None]) & (u < body[:, None])
     const = np.zeros(before.shape, dtype=np.uint8)
@@ -93,7 +95,7 @@ def _layout(sep: bytes):
         return np.ascontiguousarray(a.astype(np.uint8).view("<u8").T)
 
     shift = (8 * np.where(small, z + 1, 1)).astype(np.uint64)
-    return words(np.where(before, 0xFF, 0)), words(np.where(after, 0xFF, 0)), words(const), shift, length.astype(np.int64)
+    return words(before.view(np.uint8) * np.uint8(0xFF)), words(after.view(np.uint8) * np.uint8(0xFF)), words(const), shift, length.astype(np.int64)
 
 
 @functools.lru_cache(maxsize=None)

@@ -109,11 +109,15 @@ def test_digits_are_proven_where_claimed():
 
 
 def test_the_power_of_ten_table_is_correct_to_106_bits():
-    for s in (-292, -100, -23, -1, 0, 1, 22, 23, 100, 200, 324):
+    # every entry of the table, against exact rational arithmetic: mh = hi + lo the correctly rounded
+    # m = 10**s / 2**t in [1, 2), ml the correctly rounded rest (the integer arithmetic of _pow10_parts)
+    for s in range(16 - floatdigits.E_HI, 16 - floatdigits.E_LO + 1):
         t, hi, lo, ml = floatdigits._pow10_parts(s)
-        err = Fraction(10) ** s / Fraction(2) ** t - (Fraction(hi) + Fraction(lo) + Fraction(ml))
-        assert abs(err) <= Fraction(2) ** -105
-        assert 1 <= hi + lo < 2
+        m = Fraction(10) ** s / Fraction(2) ** t
+        assert 1 <= m < 2 and 1 <= hi + lo < 2
+        assert hi + lo == float(m) and Fraction(hi) + Fraction(lo) == Fraction(hi + lo)  # the split is exact
+        assert ml == float(m - Fraction(hi + lo))
+        assert abs(m - (Fraction(hi) + Fraction(lo) + Fraction(ml))) <= Fraction(2) ** -105
 
 
 def test_integers():
