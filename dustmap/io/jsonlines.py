@@ -130,16 +130,15 @@ def _echo_cells(c: _Cols, first: np.ndarray) -> list:
 
 
 def _number_slots(arrays: list) -> list:
-    """The float cells of each array (formatted in one call) as exactly three: sign, digits, exponent
-    (1, 3 and 1 words; width 0 where unused), each as wide as that array needs."""
+    """The float cells of each array (formatted in one call) as exactly two: the sign (one word,
+    width 0 where no element is negative) and the text (:func:`~dustmap.io.floatfmt.float_cells`:
+    digits, point, zeros and exponent suffix in at least three words), each as wide as that array needs."""
     m = arrays[0].size
     cells = float_cells(np.concatenate(arrays), few=False)
-    zero = np.zeros(m * len(arrays), dtype=np.uint64)
-    if len(cells) == 1 or len(cells[0][0]) > 1:  # no sign
-        cells = [([zero], 0)] + cells
-    if len(cells) == 2:  # no exponent
-        cells = cells + [([zero], 0)]
-    cells[1] = (list(cells[1][0]) + [zero] * (3 - len(cells[1][0])), cells[1][1])
+    if len(cells) == 1:  # no sign
+        cells = [([np.zeros(m * len(arrays), dtype=np.uint64)], 0)] + cells
+    words = list(cells[1][0])
+    cells[1] = (words + [np.zeros_like(words[0])] * (3 - len(words)), cells[1][1])
     out = []
     for k in range(len(arrays)):
         slots = []
