@@ -296,9 +296,11 @@ _BATCH_WHY = {
              "parameter set and digest), the input echo, both bodies, the outcome list; about 760 bytes.  The text "
              "is built column-wise without a Python loop per row (byte-identical to `json.dumps` of each record), "
              "but its byte-proportional steps (joining the cells, inserting the meta after each newline, splicing "
-             "the longer outcome lists) cost ~2 ns per byte, ~1.5 s per 1e6 rows, before any write.  0.1x needs "
-             "records of ~250 bytes: that is a schema choice (meta once in a header, no duplicated echo), not a "
-             "speed-up of this one.",
+             "the longer outcome lists) cost ~2 ns per byte, ~1.5 s per 1e6 rows, before any write.  A leaner "
+             "schema would not reach 0.1x with the echo either: a flat object of the CSV columns per line (~340 "
+             "bytes, no meta; a prototype with the CSV writer's cells, not shipped) takes ~13x the library's time "
+             "for its text alone, the five echoed floats being most of it.  Why the lines stay whole records: "
+             "docs/cli.md (JSON lines).",
     "jsonl --no-echo": "",
 }
 
