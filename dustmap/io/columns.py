@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.classify import MODEL_MASS_RANGE, MODEL_VELOCITY_RANGE
+from ..model.classify import in_model_domain
 from ..model.collision_types import TYPES
 from ..model.outcomes import GROWTH, LABEL_CODES, LABELS
 from ..model.products import PRODUCT_FIELDS as _PRODUCTS  # mass, phi (3 slots each), then the scalar fields
@@ -134,21 +134,6 @@ def _breakup_probabilities(lab, alt, p, has_alt, p_frag):
     return alt_p, p_b1
 
 
-def _in_domain(c) -> np.ndarray:
-    """:func:`dustmap.model.classify.in_model_domain` of a Classification's ``mp, mt, v`` in four comparisons, not six.
-
-    The projectile is the less massive body (``mp = minimum(m1, m2)``, ``mt = maximum``), so
-    ``mp >= low`` and ``mt <= high`` put both masses in the range.
-    """
-    (mlo, mhi), (vlo, vhi) = MODEL_MASS_RANGE, MODEL_VELOCITY_RANGE
-    v = np.ravel(c.v)
-    ok = np.ravel(c.mp) >= mlo
-    ok &= np.ravel(c.mt) <= mhi
-    ok &= v >= vlo
-    ok &= v <= vhi
-    return ok
-
-
 def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
     """The columns of ``dustmap classify --input`` for a classified chunk (``echo``: with the input columns)."""
     _, lab, alt, p, has_alt, g, ag = _ordered(c)
@@ -164,7 +149,7 @@ def classify_columns(chunk, c, echo: bool = True) -> list[Column]:
         Column("alt_growth", ag, LEGENDS["alt_growth"]),
         Column("p_breakup", p_breakup),
         Column("first_is_projectile", np.ravel(c.first_is_projectile).astype(bool, copy=False)),
-        Column("in_model_domain", _in_domain(c)),
+        Column("in_model_domain", np.ravel(in_model_domain(c.mp, c.mt, c.v, ordered=True))),
     ]
     return cols
 

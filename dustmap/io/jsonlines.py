@@ -109,7 +109,7 @@ def _row_cells(c: _Cols, row0: int | None, echo: bool, support: bool, outcomes) 
         cells += _echo_cells(c, first)
     else:
         cells += [b', "first_is_projectile": ', code_cell(first, ("false", "true"))]
-    cells += [b', "in_model_domain": ', code_cell(in_model_domain(c.mp, c.mt, c.v), ("false", "true"))]
+    cells += [b', "in_model_domain": ', code_cell(in_model_domain(c.mp, c.mt, c.v, ordered=True), ("false", "true"))]
     if support:  # where the records put it: before the outcomes
         cells += [b', "support": {"panel": ', code_cell(c.ctype, _TYPES)] + _support_cells(c) + [b"}"]
     cells += [b', "outcomes": ', outcomes, b"}\n"]

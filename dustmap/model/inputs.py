@@ -28,13 +28,24 @@ __all__ = [
 ]
 
 
-def in_model_domain(m1, m2, v):
+def in_model_domain(m1, m2, v, *, ordered: bool = False):
     """True where both masses lie in 1e-12..1e2 g and v in 1e-4..1e4 cm/s, the
     domain for which Güttler et al. (2010) built the model; outside it the
-    results are extrapolations of its laws."""
+    results are extrapolations of its laws.
+
+    ``ordered``: ``m1 <= m2`` everywhere (a Classification's ``mp``, ``mt``), so
+    ``m1 >= low`` and ``m2 <= high`` put both masses in the range: four
+    comparisons instead of six, the same result."""
     (mlo, mhi), (vlo, vhi) = MODEL_MASS_RANGE, MODEL_VELOCITY_RANGE
     m1, m2, v = (np.asarray(x, dtype=float) for x in (m1, m2, v))
-    return (m1 >= mlo) & (m1 <= mhi) & (m2 >= mlo) & (m2 <= mhi) & (v >= vlo) & (v <= vhi)
+    if ordered:
+        ok = m1 >= mlo
+        ok &= m2 <= mhi
+    else:
+        ok = (m1 >= mlo) & (m1 <= mhi) & (m2 >= mlo) & (m2 <= mhi)
+    ok &= v >= vlo
+    ok &= v <= vhi
+    return ok
 
 
 #: Accepted input ranges.  The model is meant for 1e-12..1e2 g and

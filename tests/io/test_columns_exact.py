@@ -57,7 +57,7 @@ def test_columns_equal_the_plain_formulas():
         assert alt_p.tobytes() == want_alt_p.tobytes() and p_breakup.tobytes() == want_breakup.tobytes()
         assert swap.any() and has_alt.any() and (lab == b1).any() and (alt == b1).any()  # every branch is exercised
         domain = in_model_domain(c.mp, c.mt, c.v)
-        assert np.array_equal(columns._in_domain(c), domain) and domain.any() and not domain.all()
+        assert np.array_equal(in_model_domain(c.mp, c.mt, c.v, ordered=True), domain) and domain.any() and not domain.all()
         cols = {col.name: col.values for col in columns.classify_columns(Chunk(1, *rows), c)}
         assert cols["alt_probability"].tobytes() == want_alt_p.tobytes()
         assert cols["p_breakup"].tobytes() == want_breakup.tobytes()
