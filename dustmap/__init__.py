@@ -18,9 +18,6 @@ are documented in ``docs/model.md``; the package layout in
 
 from .model.classify import Classification, InputError, classify
 from .model.collision_types import TYPES
-from .model.draw import Draw, draw
-from .model.fragments import fragment_mass_below, fragment_mass_in_bins
-from .model.outcome import Outcome, outcome
 from .model.outcomes import GROWTH, LABELS, OUTCOMES
 from .model.params import ParameterError, Params, available_params, load_params
 from .model.products import Products
@@ -51,11 +48,30 @@ __all__ = [
 ]
 
 
-def __getattr__(name):
-    # Pairs is imported on first use: it is not needed on the CLI's start-up path
-    if name == "Pairs":
-        from .model.pairs import Pairs
+#: Names imported on first use (PEP 562), not by ``import dustmap``: the CLI's ``classify`` needs none
+#: of them, ``outcome`` only the first two (start-up, benchmarks/startup.py).
+_LAZY = {
+    "outcome": "outcome",
+    "Outcome": "outcome",
+    "draw": "draw",
+    "Draw": "draw",
+    "fragment_mass_in_bins": "fragments",
+    "fragment_mass_below": "fragments",
+    "Pairs": "pairs",
+}
 
-        return Pairs
-    raise AttributeError(f"module 'dustmap' has no attribute {name!r}")
+
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'dustmap' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".model.{module}", __name__), name)
+    globals()[name] = value  # found directly from now on
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
 

@@ -171,6 +171,16 @@ def _decimal_constructor(kind):
     return construct
 
 
+#: Where an anchor (``&name``) or alias (``*name``) could start: ``&``/``*`` followed by a character that
+#: is not a space (a name has at least one), at the start of a line or after a space, a line break, a flow
+#: indicator, a colon, a quote or a byte-order mark.  A node's properties can only start there: after any
+#: other character the ``&`` or ``*`` is inside a plain scalar (``A&A``, ``2*x``) or a tag; in a comment or
+#: a quoted scalar a match only costs the exact event scan.  A superset of the real anchors and aliases
+#: (tests/io/test_yamlfile.py checks it on generated documents), so the packaged files' "A&A" and
+#: "Blum & Wurm" skip that scan (~1 ms a file at start-up).
+_MAY_ALIAS = re.compile(r"(?:^|[\s\[\]{},:\"'\ufeff])[&*]\S", re.M)
+
+
 def _refuse_aliases(text: str) -> None:
     """Raise before composing when the text uses anchors or aliases (the C composer would expand them)."""
     import yaml
@@ -193,7 +203,7 @@ def safe_yaml_load(text: str) -> Any:
     """
     import yaml
 
-    if "&" in text or "*" in text:  # cheap pre-check; the event scan is exact
+    if _MAY_ALIAS.search(text):  # cheap pre-check; the event scan is exact
         _refuse_aliases(text)
     try:
         return yaml.load(text, Loader=_strict_loader())  # noqa: S506 - a SafeLoader subclass

@@ -30,7 +30,6 @@ of loading a stale kernel: ``$DUSTMAP_CACHE_DIR``, else
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import sys
 import warnings
@@ -68,6 +67,8 @@ def mode() -> str:
 def available() -> bool:
     """True if numba is installed (without importing it)."""
     if _STATE["installed"] is None:
+        import importlib.util  # here, not at import: the CLI's start-up does not need it
+
         _STATE["installed"] = importlib.util.find_spec("numba") is not None
     return _STATE["installed"]
 
@@ -139,6 +140,8 @@ def load():
     """
     if _STATE["module"] is not None:
         return _STATE["module"]
+    import importlib.util
+
     import llvmlite
     import numba
 

@@ -269,12 +269,13 @@ def _check_units(raw: Mapping[str, Any], where: str) -> None:
 # --------------------------------------------------------------------------
 # files and named sets
 # --------------------------------------------------------------------------
+@functools.lru_cache(maxsize=1)
 def configs_dir() -> Path:
     """The folder of the shipped YAML files: ``dustmap/configs`` in a wheel, else the checkout's ``configs/``.
 
     Found beside this file rather than through ``importlib.resources`` (which costs
     ~13 ms of every start-up: it imports tempfile, shutil and urllib); a wheel is
-    installed as plain files, so the two agree.
+    installed as plain files, so the two agree.  Looked up once per process.
     """
     package = Path(__file__).resolve().parents[1]
     packaged = package / "configs"
@@ -289,7 +290,7 @@ def params_path(name: str) -> Path:
     ParameterError
         If no set of that name is shipped.
     """
-    if _SET_NAME.match(name) and name in available_params():
+    if name == DEFAULT_SET or (_SET_NAME.match(name) and name in available_params()):  # the default is always shipped
         return configs_dir() / f"{name}.yaml"
     raise ParameterError(f"unknown parameter set '{name}' (shipped: {', '.join(available_params())})")
 

@@ -2,8 +2,10 @@
 
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from dustmap.io.yamlfile import MAX_YAML_BYTES, parse_number, read_yaml_file, safe_yaml_load, short
+from dustmap.io.yamlfile import _MAY_ALIAS, MAX_YAML_BYTES, parse_number, read_yaml_file, safe_yaml_load, short
 from dustmap.model.params import ParameterError, load_params
 
 
@@ -79,3 +81,36 @@ def test_messages_quote_values_short():
 def test_huge_integers_are_not_finite_numbers():
     with pytest.raises(ParameterError, match="parameter 'v_frag' must be finite"):
         load_params(overrides={"v_frag": "1" + "0" * 400})
+
+
+_YAML_CHARS = "&*ab1 :-[]{},\"'#\n\t!?|>.\\\ufeff"
+
+
+@settings(max_examples=3000, deadline=None)
+@given(st.text(alphabet=_YAML_CHARS, max_size=24))
+def test_the_alias_precheck_misses_no_anchor_or_alias(text):
+    """_MAY_ALIAS (which lets a text skip the exact event scan) matches every text in which the parser
+    sees an anchor or an alias: random texts of YAML's indicator characters."""
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    try:
+        events = list(yaml.parse(text, Loader=base))
+    except yaml.YAMLError:
+        return  # not YAML: the loader refuses it anyway
+    if any(isinstance(e, yaml.AliasEvent) or getattr(e, "anchor", None) for e in events):
+        assert _MAY_ALIAS.search(text), text
+
+
+@pytest.mark.parametrize("text", [
+    "a: &x 1", "a: *x", "[*a, &b c]", '{"a":*x}', "- &a b", "? &k a\n: *k", "a:\t*b", "\ufeff&a x", "--- &a\nb: 1",
+    "a: !!str &x y", "a:\n  - *x", "{a: 1, b: &c 2}", "'q': &x 1", "[*a]", "[1,*b]", "[1,&b c]", "{*a: 1}", "{&a b: 1}",
+])
+def test_the_alias_precheck_sees_anchors_where_yaml_allows_them(text):
+    assert _MAY_ALIAS.search(text)
+
+
+@pytest.mark.parametrize("name", ["experiments", "guettler2010"])
+def test_the_packaged_files_need_no_event_scan(name):
+    """Their '&' (A&A, "Blum & Wurm") cannot start an anchor: the precheck lets them skip the scan."""
+    from dustmap.model.params import configs_dir
+
+    assert not _MAY_ALIAS.search((configs_dir() / f"{name}.yaml").read_text(encoding="utf-8"))

@@ -32,17 +32,28 @@ def test_cli_does_not_import_pairs_or_numba(args):
     assert loaded == []
 
 
-def test_pairs_is_loaded_on_first_use():
-    code = "import sys, dustmap; a = 'dustmap.model.pairs' in sys.modules; dustmap.Pairs; print(a, 'dustmap.model.pairs' in sys.modules)"
+@pytest.mark.parametrize("name,module", [("Pairs", "pairs"), ("draw", "draw"), ("Draw", "draw"), ("outcome", "outcome"),
+                                         ("Outcome", "outcome"), ("fragment_mass_in_bins", "fragments"), ("fragment_mass_below", "fragments")])
+def test_lazy_names_are_loaded_on_first_use(name, module):
+    mod = f"dustmap.model.{module}"
+    code = f"import sys, dustmap; a = {mod!r} in sys.modules; f = dustmap.{name}; print(a, {mod!r} in sys.modules, f is sys.modules[{mod!r}].{name})"
     env = dict(os.environ)
     env["PYTHONPATH"] = str(REPO)
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120).stdout.split()
-    assert out == ["False", "True"]
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert proc.stdout.split() == ["False", "True", "True"], proc.stderr
     import dustmap
 
-    assert "Pairs" in dustmap.__all__
-    with pytest.raises(AttributeError):
+    assert name in dustmap.__all__ and name in dir(dustmap)
+    exec(f"from dustmap import {name} as got", ns := {})
+    assert ns["got"] is getattr(dustmap, name)
+
+
+def test_unknown_names_raise_attribute_error():
+    import dustmap
+
+    with pytest.raises(AttributeError, match="no attribute 'NoSuchThing'"):
         dustmap.NoSuchThing  # noqa: B018
+    assert not hasattr(dustmap, "model_draw")
 
 
 BATCH = r"""
