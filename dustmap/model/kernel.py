@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import warnings
 from pathlib import Path
 
@@ -54,6 +55,7 @@ WARM_MIN = 1
 PAIRS_COLD_MIN = 1 << 26
 
 _STATE: dict = {"module": None, "failed": None, "installed": None}
+_LOAD_LOCK = threading.Lock()
 
 
 def mode() -> str:
@@ -124,7 +126,7 @@ def _module_file(source: str, tag: str) -> Path:
             path = folder / name
             if not path.is_file() or path.read_text() != source:
                 folder.mkdir(parents=True, exist_ok=True)
-                tmp = folder / f".{name}.{os.getpid()}.tmp"
+                tmp = folder / f".{name}.{os.getpid()}.{threading.get_ident()}.tmp"
                 tmp.write_text(source)
                 os.replace(tmp, path)  # atomic: concurrent processes write the same text
             return path
@@ -140,6 +142,13 @@ def load():
     """
     if _STATE["module"] is not None:
         return _STATE["module"]
+    with _LOAD_LOCK:  # threads asking at once: one loads (or compiles), the others wait for it
+        if _STATE["module"] is None:
+            _STATE["module"] = _load()
+    return _STATE["module"]
+
+
+def _load():
     import importlib.util
 
     import llvmlite
@@ -157,7 +166,6 @@ def load():
     except BaseException:
         del sys.modules[path.stem]
         raise
-    _STATE["module"] = module
     return module
 
 

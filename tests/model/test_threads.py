@@ -101,3 +101,23 @@ def test_batch_text_in_threads(params):
 
     serial = [text(k) for k in range(len(inputs))]
     assert _together([lambda k=k: text(k) for k in range(len(inputs))]) == serial
+
+
+def test_the_kernel_is_loaded_once_when_threads_ask_at_once(monkeypatch):
+    """Threads that ask for the compiled kernel together get one module, loaded (or compiled) once."""
+    import time
+
+    from dustmap.model import kernel
+
+    calls = []
+
+    def slow_load():
+        calls.append(threading.get_ident())
+        time.sleep(0.2)  # as long as a cache load: the other threads arrive meanwhile
+        return object()
+
+    monkeypatch.setattr(kernel, "_load", slow_load)
+    monkeypatch.setitem(kernel._STATE, "module", None)
+    got = _together([kernel.load for _ in range(THREADS)])
+    assert len(calls) == 1
+    assert all(m is got[0] for m in got)
