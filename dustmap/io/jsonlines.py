@@ -62,9 +62,10 @@ def classification_jsonl(
 ) -> list[tuple[bytes, memoryview]]:
     """The records of :func:`classification_lines` as ASCII text, a few thousand at a time.
 
-    ``outcome_lists``, a function of ``(lo, hi)`` giving the ``outcomes`` texts of rows
-    ``lo:hi`` (a list of bytes), replaces the classification's own lists (the outcome
-    records of :mod:`dustmap.io.outcomelines`).
+    ``outcome_lists``, a function of ``(lo, hi)`` giving the ``outcomes`` lists of rows
+    ``lo:hi`` as ``(cells, tails)`` (the cells of every row, holding :data:`MARK` where a
+    tail goes, and the tails in row order: :func:`~dustmap.io.textrows.splice`), replaces the
+    classification's own lists (the outcome records of :mod:`dustmap.io.outcomelines`).
 
     Returns
     -------
@@ -78,8 +79,8 @@ def classification_jsonl(
     for lo in range(0, n, ROWS_PER_PASS):
         hi = min(lo + ROWS_PER_PASS, n)
         cols = _Cols(c, lo, hi)
-        cell, tails = _outcomes(cols) if outcome_lists is None else (MARK, outcome_lists(lo, hi))
-        rows = join_rows(_row_cells(cols, None if start_row is None else start_row + lo, echo, support, cell), hi - lo)
+        cells, tails = _outcomes(cols) if outcome_lists is None else outcome_lists(lo, hi)
+        rows = join_rows(_row_cells(cols, None if start_row is None else start_row + lo, echo, support, cells), hi - lo)
         text = splice(bytes(rows), tails).replace(b"\n", sep + head)  # the next record's head after each
         passes.append((head, memoryview(text)[: len(text) - len(sep) - len(head)]))
     return passes
@@ -99,7 +100,7 @@ class _Cols:
 
 
 def _row_cells(c: _Cols, row0: int | None, echo: bool, support: bool, outcomes) -> list:
-    """The cells of a record after its leading meta keys, with ``outcomes`` the cell of the outcomes lists."""
+    """The cells of a record after its leading meta keys, with ``outcomes`` the cells of the outcomes lists."""
     first = c.first_is_projectile.astype(bool)
     cells: list = []
     if row0 is not None:
@@ -112,7 +113,7 @@ def _row_cells(c: _Cols, row0: int | None, echo: bool, support: bool, outcomes) 
     cells += [b', "in_model_domain": ', code_cell(in_model_domain(c.mp, c.mt, c.v, ordered=True), ("false", "true"))]
     if support:  # where the records put it: before the outcomes
         cells += [b', "support": {"panel": ', code_cell(c.ctype, _TYPES)] + _support_cells(c) + [b"}"]
-    cells += [b', "outcomes": ', outcomes, b"}\n"]
+    cells += [b', "outcomes": ', *outcomes, b"}\n"]
     return cells
 
 
@@ -211,10 +212,10 @@ def _entries(c: _Cols):
 
 
 def _outcomes(c: _Cols):
-    """The outcomes lists of the rows: a cell of their first :data:`HEAD_BYTES` bytes (a longer one's
-    last of them :data:`~dustmap.io.textrows.MARK`) and the rest of each longer one, in row order."""
+    """The outcomes lists of the rows: the cells (one) of their first :data:`HEAD_BYTES` bytes (a longer
+    one's last of them :data:`~dustmap.io.textrows.MARK`) and the rest of each longer one, in row order."""
     cell = table_cell(*_outcome_codes(c), cut=True, width=HEAD_BYTES)
-    return cell[:2], (cell[2][1] if len(cell) == 3 else [])
+    return [cell[:2]], (cell[2][1] if len(cell) == 3 else [])
 
 
 def _outcome_codes(c: _Cols):
