@@ -237,3 +237,16 @@ def test_random_collisions(params):
         _assert_same(o, params, echo=echo, support=support)
 
     check()
+
+
+def test_an_alternative_of_the_first_label_lists_the_first_products(params):
+    """Where the alternative's label is the first-listed one, both entries list the primary branch's products
+    (as outcome_record picks them), here with p = 0.5 (a tie: slot order)."""
+    o = dustmap.outcome(*_domain(3000, 4), params)
+    c = o.classification
+    rows = np.arange(len(o)) % 3 == 0
+    c2 = dataclasses.replace(c, alt_label=np.where(rows, c.label, c.alt_label), alt_growth=np.where(rows, c.growth, c.alt_growth),
+                             p_label=np.where(rows, 0.5, c.p_label))
+    o2 = dustmap.Outcome(c2, o.primary, o.alternative, o.breakup)
+    assert any(e["label"] == "B1" for i in np.flatnonzero(rows)[:400] for e in c2.outcomes(int(i)))
+    _assert_same(o2, params)
