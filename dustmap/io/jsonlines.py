@@ -22,7 +22,7 @@ from ..model.collision_types import TYPES
 from ..model.draw import branch_probabilities
 from ..model.outcomes import DESCRIPTIONS, GROWTH, LABELS
 from .floatfmt import float_cells, int_cells, used_bytes
-from .textrows import MARK, ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
+from .textrows import ROWS_PER_PASS, code_cell, join_rows, splice, table_cell
 
 __all__ = ["classification_lines", "classification_jsonl"]
 
@@ -63,7 +63,7 @@ def classification_jsonl(
     """The records of :func:`classification_lines` as ASCII text, a few thousand at a time.
 
     ``outcome_lists``, a function of ``(lo, hi)`` giving the ``outcomes`` lists of rows
-    ``lo:hi`` as ``(cells, tails)`` (the cells of every row, holding :data:`MARK` where a
+    ``lo:hi`` as ``(cells, tails)`` (the cells of every row, holding :data:`~dustmap.io.textrows.MARK` where a
     tail goes, and the tails in row order: :func:`~dustmap.io.textrows.splice`), replaces the
     classification's own lists (the outcome records of :mod:`dustmap.io.outcomelines`).
 
