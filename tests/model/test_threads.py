@@ -85,19 +85,23 @@ def test_one_pairs_object_shared_by_threads(params):
 
 
 def test_batch_text_in_threads(params):
-    """The CSV and JSON-lines writers reuse buffers per thread: concurrent calls give the serial text."""
+    """The CSV and JSON-lines writers (classify and outcome) reuse buffers per thread: concurrent calls give the serial text."""
     from dustmap.io.jsonlines import classification_lines
     from dustmap.io.textrows import csv_text
     from dustmap.io.columns import classify_columns
     from dustmap.io.batch import Chunk
 
+    from dustmap.io.outcomelines import outcome_jsonl
+
     inputs = [sample(2500, 20 + seed) for seed in range(8)]
     results = [dustmap.classify(*x, params) for x in inputs]
+    outcomes = [dustmap.outcome(*x, params) for x in inputs]
 
     def text(k):
         chunk = Chunk(1, *inputs[k])
         csv = b"".join(bytes(p) for p in csv_text(classify_columns(chunk, results[k], True)))
-        return csv, classification_lines(results[k], 1)
+        lines = b"\n".join(head + bytes(body) for head, body in outcome_jsonl(outcomes[k], params, 1))
+        return csv, classification_lines(results[k], 1), lines
 
     serial = [text(k) for k in range(len(inputs))]
     assert _together([lambda k=k: text(k) for k in range(len(inputs))]) == serial
