@@ -36,6 +36,9 @@ breakpoints from memory (~1 us each).  The float32 variant also adds 4 bytes
 per pair and row to the plan.  Doing the 7.8%-filled row of the benchmark
 on its pairs only (SPARSE 0.1, 1-D gathers and scatters instead of this
 module's 2-D ones) measured 0.96x-1.03x, mean 0.98x: within the noise.
+One masked XOR per row instead of the product and the XOR
+(``np.bitwise_xor(acc, x[r], out=acc, where=v >= bp[r])``) measured 4.7x this
+pass's time: numpy's masked inner loops are element by element.
 """
 
 from __future__ import annotations
