@@ -173,12 +173,13 @@ def _decimal_constructor(kind):
 
 #: Where an anchor (``&name``) or alias (``*name``) could start: ``&``/``*`` followed by a character that
 #: is not a space (a name has at least one), at the start of a line or after a space, a line break, a flow
-#: indicator, a colon, a quote or a byte-order mark.  A node's properties can only start there: after any
-#: other character the ``&`` or ``*`` is inside a plain scalar (``A&A``, ``2*x``) or a tag; in a comment or
-#: a quoted scalar a match only costs the exact event scan.  A superset of the real anchors and aliases
-#: (tests/io/test_yamlfile.py checks it on generated documents), so the packaged files' "A&A" and
-#: "Blum & Wurm" skip that scan (~1 ms a file at start-up).
-_MAY_ALIAS = re.compile(r"(?:^|[\s\[\]{},:\"'\ufeff])[&*]\S", re.M)
+#: indicator, a colon, a quote, a question mark (in a flow collection ``?`` starts a key even when a
+#: property follows it directly: ``[?&a x]``) or a byte-order mark.  A node's properties can only start
+#: there: after any other character the ``&`` or ``*`` is inside a plain scalar (``A&A``, ``2*x``) or a
+#: tag; in a comment or a quoted scalar a match only costs the exact event scan.  A superset of the real
+#: anchors and aliases (tests/io/test_yamlfile.py checks it on generated documents), so the packaged
+#: files' "A&A" and "Blum & Wurm" skip that scan (~1 ms a file at start-up).
+_MAY_ALIAS = re.compile(r"(?:^|[\s\[\]{},:?\"'\ufeff])[&*]\S", re.M)
 
 
 def _refuse_aliases(text: str) -> None:

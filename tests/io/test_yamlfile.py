@@ -103,9 +103,38 @@ def test_the_alias_precheck_misses_no_anchor_or_alias(text):
 @pytest.mark.parametrize("text", [
     "a: &x 1", "a: *x", "[*a, &b c]", '{"a":*x}', "- &a b", "? &k a\n: *k", "a:\t*b", "\ufeff&a x", "--- &a\nb: 1",
     "a: !!str &x y", "a:\n  - *x", "{a: 1, b: &c 2}", "'q': &x 1", "[*a]", "[1,*b]", "[1,&b c]", "{*a: 1}", "{&a b: 1}",
+    "[?&a x]", "{?*a}", "{a: 1, ?&b c: 2}",
 ])
 def test_the_alias_precheck_sees_anchors_where_yaml_allows_them(text):
     assert _MAY_ALIAS.search(text)
+
+
+_BEFORE = [chr(i) for i in range(0x20, 0x7F)] + list("\t\r\x85\u2028\u2029\ufeff\xa0")
+
+
+@pytest.mark.parametrize("context", ["[%s]", "{%s}", "{%s x: 1}", "a: %s", "%s"])
+def test_the_alias_precheck_misses_no_character_before_an_anchor(context):
+    """Every character directly before an anchor or alias, in flow and block context: where either
+    parser sees one, the precheck matches (a flow key's ``?`` once slipped through: ``[?&a x]``)."""
+    missed = []
+    for c, mark in ((c, m) for c in _BEFORE for m in "&*"):
+        text = context % (c + mark + "a x")
+        if _MAY_ALIAS.search(text):
+            continue
+        for loader in {getattr(yaml, "CSafeLoader", yaml.SafeLoader), yaml.SafeLoader}:
+            try:
+                events = list(yaml.parse(text, Loader=loader))
+            except yaml.YAMLError:
+                continue
+            if any(isinstance(e, yaml.AliasEvent) or getattr(e, "anchor", None) for e in events):
+                missed.append(text)
+    assert not missed
+
+
+def test_an_anchor_after_a_flow_key_indicator_is_refused():
+    """The C loader would expand it silently (``b`` would read ``[{y: null}]``)."""
+    with pytest.raises(yaml.YAMLError, match="anchors are not allowed"):
+        safe_yaml_load("a: [?&x y]\nb: [?*x]")
 
 
 @pytest.mark.parametrize("name", ["experiments", "guettler2010"])
