@@ -302,10 +302,14 @@ def default_params_path() -> Path:
 
 @functools.lru_cache(maxsize=1)
 def available_params() -> tuple[str, ...]:
-    """Names of the shipped parameter sets (files ``configs/*.yaml`` with ``schema: dustmap-params/1``)."""
+    """Names of the shipped parameter sets (files ``configs/*.yaml`` with ``schema: dustmap-params/1``;
+    one that cannot be read as UTF-8 text is not one: loading it by its path says why)."""
     out = []
     for path in sorted(configs_dir().glob("*.yaml")):
-        head = path.read_text(encoding="utf-8")[:4096]
+        try:
+            head = path.read_text(encoding="utf-8")[:4096]
+        except (OSError, UnicodeDecodeError):
+            continue
         if re.search(rf"^schema:\s*{re.escape(SCHEMA)}\s*$", head, re.M):
             out.append(path.stem)
     return tuple(out)

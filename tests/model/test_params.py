@@ -1,6 +1,7 @@
 """Parameter sets: the default file, validation messages, overrides, packaging."""
 
 import math
+import shutil
 import textwrap
 
 import pytest
@@ -274,3 +275,24 @@ def test_identity_names_the_set_its_overrides_and_a_digest_of_the_values(tmp_pat
     assert c.identity()["name"] == str(f) and c.digest() == p.digest()
     # a one-ulp change moves it
     assert p.replace(epsilon=math.nextafter(0.05, 1)).digest() != p.digest()
+
+
+def test_an_unreadable_file_in_the_configs_folder_is_no_shipped_set(tmp_path, monkeypatch):
+    """available_params() skips it (was: a traceback from the API, and "cannot write output" from
+    ``dustmap params --list``)."""
+    from click.testing import CliRunner
+
+    from dustmap.cli import main
+    from dustmap.model import params as pm
+
+    shutil.copy(default_params_path(), tmp_path / "other.yaml")
+    (tmp_path / "folder.yaml").mkdir()
+    (tmp_path / "latin1.yaml").write_bytes(b"schema: dustmap-params/1\nname: caf\xe9\n")
+    monkeypatch.setattr(pm, "configs_dir", lambda: tmp_path)
+    pm.available_params.cache_clear()
+    try:
+        assert pm.available_params() == ("other",)
+        listed = CliRunner().invoke(main, ["params", "--list"])
+        assert listed.exit_code == 0 and listed.output.startswith("other: "), listed.output
+    finally:
+        pm.available_params.cache_clear()
