@@ -243,15 +243,18 @@ def test_a_fifo_output(tmp_path, suffix):
 
     import threading
 
-    t = threading.Thread(target=reader)
+    t = threading.Thread(target=reader, daemon=True)
     t.start()
     try:
         r = run("--panel", "pp", "-o", fifo, *FAST)
     finally:
-        if t.is_alive() and "data" not in got:
-            with open(fifo, "wb"):
-                pass  # release the reader
-        t.join(30)
+        t.join(10)  # the command wrote and closed the FIFO: the reader has its EOF
+        if t.is_alive():  # the command never opened it: release the reader, without waiting for one
+            try:  # (a blocking open here waited for ever when the reader had just finished: a hung CI run)
+                os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+            except OSError:  # ENXIO: no reader any more
+                pass
+            t.join(10)
     assert r.exit_code == 0, r.output  # was: 'UnsupportedOperation' (PNG), 'Illegal seek' (PDF)
     assert got["data"].startswith(MAGIC[suffix]) and os.listdir(tmp_path) == [fifo.name]
 
