@@ -92,10 +92,8 @@ def outcome_lists(o, params, lo: int, hi: int, eqs: dict | None = None) -> tuple
         (``", {...}"`` each), in row order.
     """
     t = _Pass(o, params, lo, hi, {} if eqs is None else eqs)
-    first = np.flatnonzero(t.count > 0)
-    cells = _entry_cells(t, first, t.order[first, 0])
-    if first.size < t.n:  # rows without an entry: "[]" (probabilities sum to 1, so there are none)
-        cells = _scatter(cells, first, t.n)
+    # every row lists an entry: its branch probabilities sum to 1 (model.draw.branch_probabilities)
+    cells = _entry_cells(t, np.arange(t.n), t.order[:, 0])
     more = t.count > 1
     cells = [b"[", *cells, _text(more, [b"]", MARK + b"]"])]
     return cells, _later_entries(t, np.flatnonzero(more))
@@ -300,15 +298,3 @@ def _spread(words: list, rows: np.ndarray, n: int) -> list:
         f[rows] = w
         full.append(f)
     return full
-
-
-def _scatter(cells: list, rows: np.ndarray, n: int) -> list:
-    """Cells of the rows ``rows`` of ``n`` rows (the others empty): constants made cells too."""
-    out = []
-    for cell in cells:
-        if isinstance(cell, bytes):
-            if not cell:
-                continue
-            cell = table_cell(np.zeros(rows.size, dtype=np.intp), [cell])
-        out.append((_spread(cell[0], rows, n), cell[1]))
-    return out

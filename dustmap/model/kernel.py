@@ -149,6 +149,7 @@ def load():
 
 
 def _load():
+    """Generate the kernel module, then import it (numba compiles it or loads its disk cache)."""
     import importlib.util
 
     import llvmlite
