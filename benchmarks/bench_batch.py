@@ -10,6 +10,16 @@ unlink).  Per format the **write floor** is also measured: the same bytes,
 already in memory, written to a new file in the same folder and renamed
 (best of the same repeats), the I/O alone without any formatting; the
 ratio a format could reach at most is library time / write floor.
+
+Each command's user and system CPU time (``getrusage``) is recorded with
+its wall time: the system time is the kernel's share, page faults of new
+memory and the page-cache copies of the write.  :func:`page_cost` measures
+what the first touch of a page costs on this machine, for pages freed just
+before and for pages freed a few seconds earlier (on a VM with free page
+reporting, the virtio-balloon ``REPORTING`` feature, the guest hands pages
+free for ~2 s back to the host, and touching them again is a fault in the
+host as well): it is why a command that runs for more than ~2 s pays several
+times the warm write floor for its output (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -17,6 +27,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -27,7 +38,7 @@ import dustmap
 
 from benchmarks.context import Context
 
-__all__ = ["FORMATS", "run"]
+__all__ = ["FORMATS", "run", "page_cost"]
 
 #: name -> (output suffix, extra options)
 FORMATS = {
@@ -39,13 +50,17 @@ FORMATS = {
 }
 
 
-def _cli(args) -> float:
+def _cli(args) -> tuple[float, float, float]:
+    """Wall, user and system seconds of one in-process command."""
     from dustmap.cli import main
 
+    r0 = resource.getrusage(resource.RUSAGE_SELF)
     t0 = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):
         main(args, prog_name="dustmap", standalone_mode=False)
-    return time.perf_counter() - t0
+    t = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_SELF)
+    return t, r1.ru_utime - r0.ru_utime, r1.ru_stime - r0.ru_stime
 
 
 def run(ctx: Context) -> dict:
@@ -67,32 +82,66 @@ def run(ctx: Context) -> dict:
         out = {"n": n, "library_s": lib, "formats": {}}
         for name, (suffix, extra) in FORMATS.items():
             target = os.path.join(d, "out" + suffix)
-            times = _fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, reps)
+            t, user, system = min(_fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, reps))
             size = os.path.getsize(target)
             floor = _write_floor(target, reps)
-            out["formats"][name] = {"seconds": min(times), "ratio": lib / min(times), "bytes_per_row": size / n,
-                                    "write_floor_s": floor, "ratio_at_most": lib / floor}
-            ctx.log(f"batch {name}: {min(times):.2f} s for {n:.0e} rows = {lib / min(times):.3f} x the library, {size / n:.0f} B/row; "
-                    f"writing those bytes alone {floor:.2f} s (at most {lib / floor:.3f} x)")
+            out["formats"][name] = {"seconds": t, "ratio": lib / t, "bytes_per_row": size / n, "user_s": user,
+                                    "system_s": system, "write_floor_s": floor, "ratio_at_most": lib / floor}
+            ctx.log(f"batch {name}: {t:.2f} s for {n:.0e} rows = {lib / t:.3f} x the library, {size / n:.0f} B/row "
+                    f"(user {user:.2f} s, system {system:.2f} s); writing those bytes alone {floor:.2f} s (at most {lib / floor:.3f} x)")
             os.unlink(target)
         o_npz = os.path.join(d, "o.npz")
-        t_out = min(_fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, reps))
+        t_out = min(_fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, reps))[0]
         t_lib_out = min(_timed(lambda: dustmap.outcome(*rows, ctx.params)) for _ in range(reps))
         out["outcome_npz"] = {"seconds": t_out, "library_outcome_s": t_lib_out, "ratio": t_lib_out / t_out}
         ctx.log(f"batch outcome npz: {t_out:.2f} s = {t_lib_out / t_out:.3f} x library outcome")
         out["outcome_text"] = {}
         for suffix in (".csv", ".jsonl"):  # informational (no target): one run each, they take seconds
             target = os.path.join(d, "o" + suffix)
-            t = _fresh(["outcome", "--input", str(src), "-o", target, "-q"], target, 1)[0]
+            t = _fresh(["outcome", "--input", str(src), "-o", target, "-q"], target, 1)[0][0]
             size = os.path.getsize(target)
             out["outcome_text"][suffix[1:]] = {"seconds": t, "ratio": t_lib_out / t, "bytes_per_row": size / n}
             ctx.log(f"batch outcome {suffix[1:]}: {t:.2f} s = {t_lib_out / t:.3f} x library outcome, {size / n:.0f} B/row")
             os.unlink(target)
+        out["pages"] = page_cost(d, ctx.cfg["pages_bytes"], ctx.cfg["pages_idle_s"])
+        ctx.log(f"batch pages: writing {out['pages']['bytes'] / 1e6:.0f} MB into pages freed just before "
+                f"{out['pages']['warm_ns_per_byte']:.2f} ns/B, into pages freed {out['pages']['idle_s']:.0f} s before "
+                f"{out['pages']['cold_ns_per_byte']:.2f} ns/B")
     return out
 
 
+def page_cost(folder: str, size: int = 1 << 28, idle: float = 3.0) -> dict:
+    """What writing ``size`` new bytes to a file costs right after ``size`` bytes of page cache were freed
+    (those pages are reused) and ``idle`` seconds after (best of two each).
+
+    On most machines the two are the same (~0.2-0.3 ns a byte, a memory copy).  On a VM whose balloon
+    reports free pages to the host (Linux ``page_reporting``: free blocks are reported after ~2 s), the
+    pages freed ``idle`` s before have been given back, and the first touch of each is a host fault."""
+    block = os.urandom(1 << 22)
+    path = os.path.join(folder, "pages.bin")
+
+    def write() -> float:
+        t0 = time.perf_counter()
+        with open(path, "wb") as fh:
+            for _ in range(max(1, size // len(block))):
+                fh.write(block)
+        t = time.perf_counter() - t0
+        os.unlink(path)
+        return t
+
+    block = block[: min(len(block), size)]
+    write()
+    warm = min(write() for _ in range(2))
+    cold = []
+    for _ in range(2):
+        time.sleep(idle)
+        cold.append(write())
+    return {"bytes": size, "idle_s": idle, "warm_ns_per_byte": 1e9 * warm / size, "cold_ns_per_byte": 1e9 * min(cold) / size}
+
+
 def _fresh(args: list, target: str, reps: int) -> list:
-    """Times of ``reps`` runs of the command, each writing ``target`` anew (the old one deleted, untimed)."""
+    """(wall, user, system) seconds of ``reps`` runs of the command, each writing ``target`` anew (the old
+    one deleted, untimed)."""
     times = []
     for _ in range(reps):
         with contextlib.suppress(FileNotFoundError):

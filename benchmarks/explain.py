@@ -269,6 +269,17 @@ def _batch(name: str):
                 f"  Writing those bytes alone (in memory, to a new file in the same folder, renamed) takes {floor:.2f} s, "
                 f"so no formatting could bring this format above {f['ratio_at_most']:.2f}x on this disk."
             )
+        if f.get("user_s") is not None:
+            out += f"  The command's CPU time: {f['user_s']:.2f} s user, {f['system_s']:.2f} s system."
+            pages = b.get("pages")
+            if pages and f["seconds"] > 2 and pages["cold_ns_per_byte"] > 4 * pages["warm_ns_per_byte"]:
+                out += (
+                    f"  The system time is mostly first touches of pages: a command running longer than ~2 s on this "
+                    f"machine writes into pages its VM has handed back to the host (free page reporting), "
+                    f"{pages['cold_ns_per_byte']:.1f} ns a byte against {pages['warm_ns_per_byte']:.2f} ns for pages "
+                    f"freed just before (the write floor's case); the user time alone is "
+                    f"{b['library_s'] / f['user_s']:.3f}x the library's."
+                )
         return out + _BATCH_WHY.get(name, "")
 
     return text

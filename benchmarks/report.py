@@ -323,15 +323,25 @@ def _batch_md(res: dict) -> list[str]:
         "",
         f"`dustmap classify --input in.npz -o out.<suffix> -q` on {b['n']:.0e} rows of the sample, in-process (start-up "
         f"excluded), best of the repeats, each writing a new file; library `classify` of the same rows {b['library_s']:.3f} s.  "
-        "*Write floor*: the same bytes written from memory to a new file and renamed; *at most*: library time / write floor.",
+        "*Write floor*: the same bytes written from memory to a new file and renamed; *at most*: library time / write floor; "
+        "*user*, *system*: the command's CPU time (`getrusage`).",
         "",
-        "| output | seconds | x library | bytes/row | write floor (s) | at most (x) |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| output | seconds | x library | bytes/row | user (s) | system (s) | write floor (s) | at most (x) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for name, f in b["formats"].items():
         floor = f.get("write_floor_s")
-        L.append(f"| {name} | {f['seconds']:.2f} | {f['ratio']:.3f} | {f['bytes_per_row']:.0f} | "
+        cpu = f"{f['user_s']:.2f} | {f['system_s']:.2f} |" if f.get("user_s") is not None else "- | - |"
+        L.append(f"| {name} | {f['seconds']:.2f} | {f['ratio']:.3f} | {f['bytes_per_row']:.0f} | {cpu} "
                  + (f"{floor:.2f} | {f['ratio_at_most']:.2f} |" if floor is not None else "- | - |"))
+    pages = b.get("pages")
+    if pages:
+        L += ["", f"Writing {pages['bytes'] / 1e6:.0f} MB to a new file costs {pages['warm_ns_per_byte']:.2f} ns a byte "
+                  f"into pages freed just before and {pages['cold_ns_per_byte']:.2f} ns a byte into pages freed "
+                  f"{pages['idle_s']:.0f} s before (`bench_batch.page_cost`).  Where the second is many times the first, "
+                  "the machine is a VM whose balloon reports free pages to the host (Linux free page reporting, after "
+                  "~2 s): a command that runs longer than that writes its output into pages the host has taken back, "
+                  "and the write floor above is its best case, not its cost."]
     o = b.get("outcome_npz")
     if o:
         L += ["", f"`dustmap outcome --input in.npz -o out.npz`: {o['seconds']:.2f} s against {o['library_outcome_s']:.3f} s "

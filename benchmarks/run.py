@@ -81,6 +81,8 @@ FULL = {
     "outcome_batch_max": 1_000_000,
     "n_batch": 1_000_000,
     "batch_repeats": 3,
+    "pages_bytes": 1 << 28,
+    "pages_idle_s": 3.0,
     "acc": {
         "panels": None,  # all eight
         "raster": (64, 128, 256, 512, 1024, 2048, 4096),
@@ -105,6 +107,8 @@ QUICK = {
     "outcome_batch_max": 10_000,
     "n_batch": 50_000,
     "batch_repeats": 1,
+    "pages_bytes": 1 << 22,
+    "pages_idle_s": 0.2,
     "acc": {
         "panels": ("pP", "pC"),
         "raster": (32, 64, 128),

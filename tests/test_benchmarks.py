@@ -86,6 +86,9 @@ def test_quick_benchmark(tmp_path):
     assert res["batch_scaling"]["classify"][0]["batch"] == 1
     for name, f in res["batch_formats"]["formats"].items():  # each format's I/O floor, and no leftovers
         assert 0 < f["write_floor_s"] and f["ratio_at_most"] > 0 and f["bytes_per_row"] > 10, name
+        assert 0 <= f["system_s"] and 0 < f["user_s"] < 10 * f["seconds"], name  # CPU seconds of the command itself
+    pages = res["batch_formats"]["pages"]
+    assert pages["bytes"] == 1 << 22 and pages["warm_ns_per_byte"] > 0 and pages["cold_ns_per_byte"] > 0
     md = (tmp_path / "performance.md").read_text()
     assert "| benchmark | measured | target | verdict | margin |" in md
     assert "python benchmarks/run.py" in md
