@@ -316,7 +316,7 @@ _BATCH_WHY = {
              "schema would not reach 0.1x with the echo either: a flat object of the CSV columns per line (~340 "
              "bytes, no meta; a prototype with the CSV writer's cells, not shipped) takes ~13x the library's time "
              "for its text alone, the five echoed floats being most of it.  Why the lines stay whole records: "
-             "docs/cli.md (JSON lines).",
+             "docs/cli.md (JSON lines) and decision D26 (docs/model.md).",
     "jsonl --no-echo": "",
 }
 
