@@ -274,8 +274,8 @@ def _batch(name: str):
             pages = b.get("pages")
             if pages and f["seconds"] > 2 and pages["cold_ns_per_byte"] > 4 * pages["warm_ns_per_byte"]:
                 out += (
-                    f"  The system time is mostly first touches of pages: a command running longer than ~2 s on this "
-                    f"machine writes into pages its VM has handed back to the host (free page reporting), "
+                    f"  Much of the system time can be first touches of pages: a command running longer than ~2 s on this "
+                    f"machine can write into pages its VM has handed back to the host (free page reporting), "
                     f"{pages['cold_ns_per_byte']:.1f} ns a byte against {pages['warm_ns_per_byte']:.2f} ns for pages "
                     f"freed just before (the write floor's case); the user time alone is "
                     f"{b['library_s'] / f['user_s']:.3f}x the library's."

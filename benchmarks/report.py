@@ -340,8 +340,8 @@ def _batch_md(res: dict) -> list[str]:
                   f"into pages freed just before and {pages['cold_ns_per_byte']:.2f} ns a byte into pages freed "
                   f"{pages['idle_s']:.0f} s before (`bench_batch.page_cost`).  Where the second is many times the first, "
                   "the machine is a VM whose balloon reports free pages to the host (Linux free page reporting, after "
-                  "~2 s): a command that runs longer than that writes its output into pages the host has taken back, "
-                  "and the write floor above is its best case, not its cost."]
+                  "~2 s; how much it has reported by then varies from run to run): a command that runs longer than that "
+                  "can write its output into pages the host has taken back, so the write floor above is its best case."]
     o = b.get("outcome_npz")
     if o:
         L += ["", f"`dustmap outcome --input in.npz -o out.npz`: {o['seconds']:.2f} s against {o['library_outcome_s']:.3f} s "
