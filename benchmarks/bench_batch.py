@@ -64,7 +64,8 @@ def _cli(args) -> tuple[float, float, float]:
 
 
 def run(ctx: Context) -> dict:
-    """Library classify vs the command per format on ``n_batch`` rows (best of ``batch_repeats``)."""
+    """Library classify vs the command per format on ``n_batch`` rows (best of ``batch_repeats`` each, the
+    library's runs interleaved with each format's; ``library_s`` is the best of all of them)."""
     n = ctx.cfg["n_batch"]
     rows = [x[:n] for x in ctx.sample]
     reps = ctx.cfg["batch_repeats"]
@@ -78,21 +79,29 @@ def run(ctx: Context) -> dict:
         for suffix in (".npz", ".csv", ".jsonl"):
             _cli(["classify", "--input", str(small), "-o", os.path.join(d, "warm" + suffix), "-q"])
         _cli(["outcome", "--input", str(small), "-o", os.path.join(d, "warm.npz"), "-q"])
-        lib = min(_timed(lambda: dustmap.classify(*rows, ctx.params)) for _ in range(reps))
-        out = {"n": n, "library_s": lib, "formats": {}}
+        out = {"n": n, "library_s": float("inf"), "formats": {}}
         for name, (suffix, extra) in FORMATS.items():
             target = os.path.join(d, "out" + suffix)
-            t, user, system = min(_fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, reps))
+            lib_times, runs = [], []
+            for _ in range(reps):  # the library and the command take turns: a drift of the machine hits both
+                lib_times.append(_timed(lambda: dustmap.classify(*rows, ctx.params)))
+                runs += _fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, 1)
+            lib = min(lib_times)
+            out["library_s"] = min(out["library_s"], lib)
+            t, user, system = min(runs)
             size = os.path.getsize(target)
             floor = _write_floor(target, reps)
-            out["formats"][name] = {"seconds": t, "ratio": lib / t, "bytes_per_row": size / n, "user_s": user,
-                                    "system_s": system, "write_floor_s": floor, "ratio_at_most": lib / floor}
+            out["formats"][name] = {"seconds": t, "library_s": lib, "ratio": lib / t, "bytes_per_row": size / n,
+                                    "user_s": user, "system_s": system, "write_floor_s": floor, "ratio_at_most": lib / floor}
             ctx.log(f"batch {name}: {t:.2f} s for {n:.0e} rows = {lib / t:.3f} x the library, {size / n:.0f} B/row "
                     f"(user {user:.2f} s, system {system:.2f} s); writing those bytes alone {floor:.2f} s (at most {lib / floor:.3f} x)")
             os.unlink(target)
         o_npz = os.path.join(d, "o.npz")
-        t_out = min(_fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, reps))[0]
-        t_lib_out = min(_timed(lambda: dustmap.outcome(*rows, ctx.params)) for _ in range(reps))
+        lib_out, runs = [], []
+        for _ in range(reps):
+            lib_out.append(_timed(lambda: dustmap.outcome(*rows, ctx.params)))
+            runs += _fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, 1)
+        t_out, t_lib_out = min(runs)[0], min(lib_out)
         out["outcome_npz"] = {"seconds": t_out, "library_outcome_s": t_lib_out, "ratio": t_lib_out / t_out}
         ctx.log(f"batch outcome npz: {t_out:.2f} s = {t_lib_out / t_out:.3f} x library outcome")
         out["outcome_text"] = {}
@@ -105,7 +114,7 @@ def run(ctx: Context) -> dict:
             os.unlink(target)
         out["pages"] = page_cost(d, ctx.cfg["pages_bytes"], ctx.cfg["pages_idle_s"])
         ctx.log(f"batch pages: writing {out['pages']['bytes'] / 1e6:.0f} MB into pages freed just before "
-                f"{out['pages']['warm_ns_per_byte']:.2f} ns/B, into pages freed {out['pages']['idle_s']:.0f} s before "
+                f"{out['pages']['warm_ns_per_byte']:.2f} ns/B, into pages freed {out['pages']['idle_s']:g} s before "
                 f"{out['pages']['cold_ns_per_byte']:.2f} ns/B")
     return out
 

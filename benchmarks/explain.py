@@ -261,7 +261,7 @@ def _batch(name: str):
         floor = f.get("write_floor_s")
         out = (
             f"`dustmap classify --input in.npz -o out` ({name}) on {b['n']:.0e} rows: {f['seconds']:.2f} s against "
-            f"{b['library_s']:.3f} s for the library's `classify` of the same rows ({f['ratio']:.3f}x), "
+            f"{f.get('library_s', b['library_s']):.3f} s for the library's `classify` of the same rows, run in turn with it ({f['ratio']:.3f}x), "
             f"{f['bytes_per_row']:.0f} bytes per row."
         )
         if floor is not None:
@@ -278,7 +278,7 @@ def _batch(name: str):
                     f"machine can write into pages its VM has handed back to the host (free page reporting), "
                     f"{pages['cold_ns_per_byte']:.1f} ns a byte against {pages['warm_ns_per_byte']:.2f} ns for pages "
                     f"freed just before (the write floor's case); the user time alone is "
-                    f"{b['library_s'] / f['user_s']:.3f}x the library's."
+                    f"{f.get('library_s', b['library_s']) / f['user_s']:.3f}x the library's."
                 )
         return out + _BATCH_WHY.get(name, "")
 

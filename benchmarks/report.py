@@ -322,7 +322,8 @@ def _batch_md(res: dict) -> list[str]:
         "## CLI batch by format",
         "",
         f"`dustmap classify --input in.npz -o out.<suffix> -q` on {b['n']:.0e} rows of the sample, in-process (start-up "
-        f"excluded), best of the repeats, each writing a new file; library `classify` of the same rows {b['library_s']:.3f} s.  "
+        f"excluded), best of the repeats, each writing a new file, taking turns with the library's `classify` of the same rows "
+        f"(best {b['library_s']:.3f} s; each format's ratio is to the library's runs between its own).  "
         "*Write floor*: the same bytes written from memory to a new file and renamed; *at most*: library time / write floor; "
         "*user*, *system*: the command's CPU time (`getrusage`).",
         "",
@@ -338,7 +339,7 @@ def _batch_md(res: dict) -> list[str]:
     if pages:
         L += ["", f"Writing {pages['bytes'] / 1e6:.0f} MB to a new file costs {pages['warm_ns_per_byte']:.2f} ns a byte "
                   f"into pages freed just before and {pages['cold_ns_per_byte']:.2f} ns a byte into pages freed "
-                  f"{pages['idle_s']:.0f} s before (`bench_batch.page_cost`).  Where the second is many times the first, "
+                  f"{pages['idle_s']:g} s before (`bench_batch.page_cost`).  Where the second is many times the first, "
                   "the machine is a VM whose balloon reports free pages to the host (Linux free page reporting, after "
                   "~2 s; how much it has reported by then varies from run to run): a command that runs longer than that "
                   "can write its output into pages the host has taken back, so the write floor above is its best case."]
