@@ -268,7 +268,7 @@ class Coupling:
         bad |= act & np.isinf(v)
         if bad.any():
             r, k = np.unravel_index(int(np.flatnonzero(bad)[0]), v.shape)
-            raise ValueError(f"relative velocity {v[r, k]!r} cm/s of the colliding pair (j, i) = "
+            raise ValueError(f"relative velocity {float(v[r, k])} cm/s of the colliding pair (j, i) = "
                              f"({int(self._ju[k])}, {int(self._iu[k])}) in cell {int(r) + first_cell} "
                              "must be finite and >= 0")
         return act & (v > 0)

@@ -75,7 +75,7 @@ class CheckReport:
         stored_v = self.stored_meta.get("dustmap", "?")
         version = f"dustmap {stored_v}" + (f" -> {__version__}" if stored_v != __version__ else "")
         name = self.stored_meta["params"].get("name")
-        verdict = "all agree" if self.differing == 0 else f"{self.differing} differ"
+        verdict = "all agree" if self.differing == 0 else f"{self.differing} differ" + ("s" if self.differing == 1 else "")
         return f"{self.path}: {self.records} records checked, {verdict} ({self.kind} {self.fmt}; {version}; parameter set {name})"
 
 
@@ -100,7 +100,10 @@ def compare_values(stored, now, rtol: float, path: str = "") -> list[tuple[str, 
         return out
     if isinstance(stored, list) and isinstance(now, list):
         if len(stored) != len(now):
-            return [(path + ".length" if path else "length", len(stored), len(now))]
+            out = [(path + ".length" if path else "length", len(stored), len(now))]
+            if all(isinstance(x, dict) and "label" in x for x in stored + now):  # an outcomes list: which labels
+                out.append((path + ".labels" if path else "labels", [x["label"] for x in stored], [x["label"] for x in now]))
+            return out
         out = []
         for i, (a, b) in enumerate(zip(stored, now)):
             out += compare_values(a, b, rtol, f"{path}[{i}]")

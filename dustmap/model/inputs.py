@@ -64,8 +64,13 @@ class InputError(ValueError):
 
 
 def _first_bad(mask) -> str:
-    idx = np.flatnonzero(np.ravel(mask))
-    return "" if np.ndim(mask) == 0 else f" (first at index {int(idx[0])})"
+    """`` (first at index i)`` of a 1-D input, `` (first at index (r, j, i))`` of an n-D one (C order)."""
+    if np.ndim(mask) == 0:
+        return ""
+    i = int(np.flatnonzero(np.ravel(mask))[0])
+    if np.ndim(mask) == 1:
+        return f" (first at index {i})"
+    return f" (first at index {tuple(int(k) for k in np.unravel_index(i, np.shape(mask)))})"
 
 
 def _raise_bad(name, a, is_phi):
@@ -152,7 +157,8 @@ def input_arrays(m1, m2, v, phi1, phi2) -> list:
     try:
         return np.broadcast_arrays(*arrs)
     except ValueError:
-        raise InputError("m1, m2, v, phi1, phi2 must have the same length (or be scalars)") from None
+        shapes = ", ".join(f"{name} {a.shape}" for name, a in zip(_NAMES, arrs))
+        raise InputError(f"m1, m2, v, phi1, phi2 must broadcast to one shape (the same length, or scalars); got {shapes}") from None
 
 
 def check_ranges(arrs) -> None:

@@ -31,11 +31,12 @@ from .classify import (
     _numeric,
     _raise_bad,
     check_r_m,
+    classify as classify_collisions,
     kernel_dispatch,
     validate_inputs,
 )
 from .collision_types import collision_type, order_bodies
-from .outcome import Outcome, outcome_of
+from .outcome import Outcome, outcome as outcome_collisions, outcome_of
 from .pairs_pass import main_pass
 from .pairs_table import OUTPUTS, PairTable
 from .params import Params
@@ -93,6 +94,11 @@ class Pairs:
         p = _default_params(params)
         if r_m is not None:
             check_r_m(r_m)
+        try:
+            np.broadcast_shapes(*(np.shape(x) for x in (m1, m2, phi1, phi2)))
+        except ValueError:
+            shapes = ", ".join(f"{k} {np.shape(x)}" for k, x in zip(("m1", "m2", "phi1", "phi2"), (m1, m2, phi1, phi2)))
+            raise InputError(f"m1, m2, phi1, phi2 must broadcast to one shape; got {shapes}") from None
         m1, m2, _, phi1, phi2 = validate_inputs(m1, m2, 1.0, phi1, phi2)
         self.params, self.r_m, self.shape = p, r_m, m1.shape
         mp, mt, phip, phit, first = order_bodies(*(np.ravel(x) for x in (m1, m2, phi1, phi2)))
@@ -145,6 +151,8 @@ class Pairs:
             that does not broadcast to :attr:`shape`.
         """
         a = self._velocity(v)
+        if self.shape == () and out is None:  # one pair: dustmap.classify's scalar path, numpy scalars as it gives
+            return classify_collisions(*self._one(a), self.params, self.r_m)
         if out is None:
             out = self.empty()
         else:
@@ -189,6 +197,17 @@ class Pairs:
 
     def outcome(self, v) -> Outcome:
         """Classification and products at velocities ``v``: what :func:`dustmap.outcome` returns."""
+        if self.shape == ():
+            return outcome_collisions(*self._one(self._velocity(v)), self.params, self.r_m)
         return outcome_of(self.classify(v), self.params)
+
+    def _one(self, v: np.ndarray) -> tuple[float, ...]:
+        """``(m1, m2, v, phi1, phi2)`` of the one pair of a Pairs of shape ``()`` as Python floats, in the
+        caller's order (undoing :func:`~dustmap.model.collision_types.order_bodies`)."""
+        s = self._static
+        mp, mt, fp, ft = (float(s[k]) for k in ("mp", "mt", "phip", "phit"))
+        if bool(s["first_is_projectile"]):
+            return mp, mt, float(v), fp, ft
+        return mt, mp, float(v), ft, fp
 
 

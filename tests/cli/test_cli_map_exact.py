@@ -38,6 +38,8 @@ def test_boundaries_json_beside_the_figure(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pC.json", "pC.pdf"]  # no temporaries left
     doc = json.loads((tmp_path / "pC.json").read_text())
     assert doc["schema"] == "dustmap-boundaries/1" and doc["dustmap_version"] == __version__
+    assert doc["dustmap"] == __version__  # and the identity every output carries (a review found it missing here)
+    assert {k: doc["params"][k] for k in ("name", "overrides", "digest")} == load_params().identity()
     assert doc["panel"] == "pC" and doc["units"] == {"v": "cm s^-1", "m": "g"}
     assert doc == json.loads(json.dumps(boundaries_document(exact_panel("pC"))))  # the library's geometry
     names = {r["name"] for r in doc["regions"]}

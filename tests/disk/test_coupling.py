@@ -63,8 +63,9 @@ def test_bad_velocity_of_a_colliding_pair_is_refused(bad):
     m = grid()
     v = velocities(1, m.size)
     v[0, 3, 8] = bad
-    with pytest.raises(ValueError, match=r"colliding pair \(j, i\) = \(3, 8\) in cell 0"):
+    with pytest.raises(ValueError, match=r"colliding pair \(j, i\) = \(3, 8\) in cell 0") as info:
         probabilities(m, np.full((1, m.size), 0.15), v)
+    assert str(info.value).startswith(f"relative velocity {float(bad)} cm/s")  # a plain number (was "np.float64(nan)")
 
 
 def test_zero_velocity_is_the_hit_and_stick_limit():

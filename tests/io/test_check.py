@@ -68,7 +68,21 @@ def test_a_changed_label_and_number_are_reported(src, tmp_path):
     assert "row 4: outcomes[0].mass_transferred: stored" in r.output
     assert "11 records checked, 2 differ" in r.output
     loose = run("check", out, "--rtol", 1e-5).output  # a relative change of 1e-6 is within 1e-5
-    assert "row 2:" in loose and "row 4:" not in loose and "1 differ" in loose
+    assert "row 2:" in loose and "row 4:" not in loose and "1 differs" in loose
+
+
+def test_a_changed_outcomes_list_names_its_labels(tmp_path):
+    """A stored S2 record whose collision now gives B1 (0.9999) and its breakup (0.0001): the lengths and which
+    labels (a review found only "outcomes.length: stored 1, now 2")."""
+    out = tmp_path / "c.jsonl"
+    rec = json.loads(run("classify", "1e-3", "1e-5", "10", "0.4", "0.4", "--jsonl").output)
+    assert [o["label"] for o in rec["outcomes"]] == ["B1", "B1"]
+    rec["outcomes"] = [{**rec["outcomes"][0], "label": "S2", "probability": 1.0}]
+    out.write_text(json.dumps(rec) + "\n")
+    r = run("check", out)
+    assert r.exit_code == 1
+    assert 'row 1: outcomes.length: stored 1, now 2; outcomes.labels: stored ["S2"], now ["B1", "B1"]' in r.output
+    assert "1 records checked, 1 differs" in r.output
 
 
 def test_table_formats_report_column_and_row(src, tmp_path):

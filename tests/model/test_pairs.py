@@ -106,10 +106,40 @@ def test_bad_pairs_and_empty(params):
         Pairs(-1.0, 1.0, 0.5, 0.5, params)
     with pytest.raises(InputError, match="r_m"):
         Pairs(1.0, 1.0, 0.5, 0.5, params, r_m=0.5)
+    with pytest.raises(InputError, match=r"^m1, m2, phi1, phi2 must broadcast to one shape; got m1 \(10,\), m2 \(11,\), phi1 \(\), phi2 \(\)$"):
+        Pairs(np.ones(10), np.ones(11), 0.5, 0.5, params)  # named without the v it has not got (a review found "v")
+    with pytest.raises(InputError, match=r"v must be finite, got nan \(first at index \(1, 3, 2\)\)"):
+        v = np.ones((2, 4, 4))
+        v[1, 3, 2] = np.nan
+        Pairs(np.ones((2, 4, 4)), 1.0, 0.5, 0.5, params).classify(v)  # a grid's bad velocity by its (r, j, i)
     empty = Pairs(np.zeros(0) + 1.0, np.ones(0), 0.5, 0.5, params)
     assert empty.classify(np.ones(0)).label.shape == (0,)
-    one = Pairs(1e-3, 2e-3, 0.15, 0.15)  # 0-d pairs: 0-d arrays
+    one = Pairs(1e-3, 2e-3, 0.15, 0.15)
     assert one.shape == () and int(one.classify(10.0).label) == int(classify(1e-3, 2e-3, 10.0, 0.15, 0.15).label)
+    out = one.empty()  # with out=, a 0-d Pairs fills 0-d arrays in place
+    assert one.classify(10.0, out=out) is out and out.label.shape == () and int(out.label) == int(one.classify(10.0).label)
+
+
+@pytest.mark.parametrize("m1, m2, v, phi1, phi2", [(1e-3, 1.0, 200.0, 0.15, 0.64), (1.0, 1e-3, 200.0, 0.64, 0.15), (0.5, 0.5, 30.0, 0.3, 0.3),
+                                                   (1e-9, 1e-9, 1e-3, 0.64, 0.64), (2e-4, 1e-4, 1.0, 0.15, 0.64), (5.0, 50.0, 5e3, 0.2, 0.2)])
+def test_one_pair_returns_what_classify_returns(params, m1, m2, v, phi1, phi2):
+    """A Pairs of shape (): the same fields, values and types (numpy scalars) as dustmap.classify / outcome of
+    the floats, bodies in the caller's order (found by a helper's review: 0-d arrays were returned)."""
+    one = Pairs(m1, m2, phi1, phi2, params)
+    for got, want in ((one.classify(np.float64(v)), classify(m1, m2, v, phi1, phi2, params)),
+                      (one.outcome(v).classification, outcome(m1, m2, v, phi1, phi2, params).classification)):
+        for f in CFIELDS:
+            a, b = getattr(got, f), getattr(want, f)
+            assert type(a) is type(b) and a == b, f
+    got, want = one.outcome(v), outcome(m1, m2, v, phi1, phi2, params)
+    for branch in ("primary", "alternative", "breakup"):
+        for f in PFIELDS:
+            a, b = getattr(getattr(got, branch), f), getattr(getattr(want, branch), f)
+            assert type(a) is type(b) and np.array_equal(a, b, equal_nan=True), (branch, f)
+    with pytest.raises(InputError, match="v must be > 0 cm/s"):
+        one.classify(-1.0)
+    with pytest.raises(InputError, match="does not broadcast"):
+        one.classify(np.ones(2))
 
 
 @settings(max_examples=60, deadline=None)

@@ -49,8 +49,9 @@ def _settings(g: PanelGeometry) -> dict[str, Any]:
 
 
 def _params(g: PanelGeometry) -> dict[str, Any]:
+    """The parameter set's identity (name, overrides, digest: as every output, docs/cli.md), its file and values."""
     values = {k: (list(v) if isinstance(v, tuple) else v) for k, v in g.params.as_dict().items()}
-    return {"source": str(g.params.source), "values": values}
+    return {**g.params.identity(), "source": str(g.params.source), "values": values}
 
 
 def _region_entry(name: str, r, k: int, pg: Polygon) -> dict[str, Any]:
@@ -84,7 +85,7 @@ def boundaries_document(g: PanelGeometry, version: str | None = None) -> dict[st
     Returns
     -------
     dict
-        ``schema``, ``dustmap_version``, ``panel``, ``description``, ``units``,
+        ``schema``, ``dustmap`` (and, as first written, ``dustmap_version``), ``panel``, ``description``, ``units``,
         ``coordinates``, ``settings``, ``params``, ``sampled``, ``regions``
         (one entry per connected piece: ``name``, ``label``, ``alt``,
         ``growth``, ``alt_growth``, ``probability``, ``piece`` / ``pieces``,
@@ -98,7 +99,8 @@ def boundaries_document(g: PanelGeometry, version: str | None = None) -> dict[st
     size = "different-sized" if g.is_different else "similar-sized"
     return {
         "schema": SCHEMA,
-        "dustmap_version": version,
+        "dustmap": version,  # the key of every other output (docs/cli.md)
+        "dustmap_version": version,  # the first key of schema 1, kept: keys are added, never renamed
         "panel": g.panel,
         "description": f"{panel_description(g.panel)}, {size}",
         "units": {"v": "cm s^-1", "m": "g"},
