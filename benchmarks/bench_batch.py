@@ -82,13 +82,9 @@ def run(ctx: Context) -> dict:
         out = {"n": n, "library_s": float("inf"), "formats": {}}
         for name, (suffix, extra) in FORMATS.items():
             target = os.path.join(d, "out" + suffix)
-            lib_times, runs = [], []
-            for _ in range(reps):  # the library and the command take turns: a drift of the machine hits both
-                lib_times.append(_timed(lambda: dustmap.classify(*rows, ctx.params)))
-                runs += _fresh(["classify", "--input", str(src), "-o", target, "-q", *extra], target, 1)
-            lib = min(lib_times)
+            lib, (t, user, system) = _turns(lambda: dustmap.classify(*rows, ctx.params),
+                                            ["classify", "--input", str(src), "-o", target, "-q", *extra], target, reps)
             out["library_s"] = min(out["library_s"], lib)
-            t, user, system = min(runs)
             size = os.path.getsize(target)
             floor = _write_floor(target, reps)
             out["formats"][name] = {"seconds": t, "library_s": lib, "ratio": lib / t, "bytes_per_row": size / n,
@@ -97,11 +93,8 @@ def run(ctx: Context) -> dict:
                     f"(user {user:.2f} s, system {system:.2f} s); writing those bytes alone {floor:.2f} s (at most {lib / floor:.3f} x)")
             os.unlink(target)
         o_npz = os.path.join(d, "o.npz")
-        lib_out, runs = [], []
-        for _ in range(reps):
-            lib_out.append(_timed(lambda: dustmap.outcome(*rows, ctx.params)))
-            runs += _fresh(["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, 1)
-        t_out, t_lib_out = min(runs)[0], min(lib_out)
+        t_lib_out, (t_out, _, _) = _turns(lambda: dustmap.outcome(*rows, ctx.params),
+                                          ["outcome", "--input", str(src), "-o", o_npz, "-q"], o_npz, reps)
         out["outcome_npz"] = {"seconds": t_out, "library_outcome_s": t_lib_out, "ratio": t_lib_out / t_out}
         ctx.log(f"batch outcome npz: {t_out:.2f} s = {t_lib_out / t_out:.3f} x library outcome")
         out["outcome_text"] = {}
@@ -126,7 +119,7 @@ def page_cost(folder: str, size: int = 1 << 28, idle: float = 3.0) -> dict:
     On most machines the two are the same (~0.2-0.3 ns a byte, a memory copy).  On a VM whose balloon
     reports free pages to the host (Linux ``page_reporting``: free blocks are reported after ~2 s), the
     pages freed ``idle`` s before have been given back, and the first touch of each is a host fault."""
-    block = os.urandom(1 << 22)
+    block = os.urandom(min(1 << 22, size))
     path = os.path.join(folder, "pages.bin")
 
     def write() -> float:
@@ -138,7 +131,6 @@ def page_cost(folder: str, size: int = 1 << 28, idle: float = 3.0) -> dict:
         os.unlink(path)
         return t
 
-    block = block[: min(len(block), size)]
     write()
     warm = min(write() for _ in range(2))
     cold = []
@@ -146,6 +138,16 @@ def page_cost(folder: str, size: int = 1 << 28, idle: float = 3.0) -> dict:
         time.sleep(idle)
         cold.append(write())
     return {"bytes": size, "idle_s": idle, "warm_ns_per_byte": 1e9 * warm / size, "cold_ns_per_byte": 1e9 * min(cold) / size}
+
+
+def _turns(library, args: list, target: str, reps: int) -> tuple[float, tuple[float, float, float]]:
+    """The library call and the command take ``reps`` turns (a drift of the machine hits both): the best
+    library time and the best (wall, user, system) of the command."""
+    lib, runs = [], []
+    for _ in range(reps):
+        lib.append(_timed(library))
+        runs += _fresh(args, target, 1)
+    return min(lib), min(runs)
 
 
 def _fresh(args: list, target: str, reps: int) -> list:
